@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.16)
+project(kickdyn VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Online kick motions balanced by inverse dynamics (Wenk & Roefer 2014), header-only on Eigen 3.4")
+
+set(KICKDYN_IS_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(KICKDYN_IS_TOP_LEVEL ON)
+endif()
+
+option(KICKDYN_BUILD_TESTS "Build the tests" ${KICKDYN_IS_TOP_LEVEL})
+option(KICKDYN_BUILD_EXAMPLES "Build the example programs" ${KICKDYN_IS_TOP_LEVEL})
+option(KICKDYN_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" ${KICKDYN_IS_TOP_LEVEL})
+option(KICKDYN_WITH_URDF "Build the optional URDF importer component kickdyn::urdf (needs urdfdom)" ON)
+option(KICKDYN_WERROR "Treat warnings as errors in kickdyn's own targets" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# The core: include paths, C++17 and Eigen, nothing else (no -march, no EIGEN_* defines, no warning flags).
+add_library(kickdyn INTERFACE)
+add_library(kickdyn::kickdyn ALIAS kickdyn)
+target_include_directories(kickdyn INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(kickdyn INTERFACE cxx_std_17)
+target_link_libraries(kickdyn INTERFACE Eigen3::Eigen)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(cmake/KickdynComponents.cmake)
+
+install(TARGETS kickdyn EXPORT kickdynTargets)
+install(DIRECTORY include/kickdyn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT kickdynTargets NAMESPACE kickdyn:: DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/kickdyn)
+configure_package_config_file(cmake/kickdynConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/kickdynConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/kickdyn)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/kickdynConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/kickdynConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/kickdynConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/kickdyn)
+
+if(KICKDYN_BUILD_TESTS OR KICKDYN_BUILD_EXAMPLES OR KICKDYN_BUILD_BENCHMARKS)
+  include(cmake/KickdynWarnings.cmake)
+endif()
+if(KICKDYN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(KICKDYN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(KICKDYN_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

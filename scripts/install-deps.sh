@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages kickdyn's builds need, only those missing. Usage: install-deps.sh [ci]
+#   (no argument)  compiler, CMake, Eigen, Catch2, Google Benchmark, CLI11, nlohmann-json, urdfdom, KDL, gnuplot
+#   ci             also clang 14 (for the second compiler build)
+set -euo pipefail
+packages=(g++ cmake make libeigen3-dev catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev liburdfdom-dev
+          liborocos-kdl-dev gnuplot-nox)
+if [[ "${1:-}" == "ci" ]]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+if ((${#missing[@]})); then
+  sudo_cmd=()
+  [[ $(id -u) -eq 0 ]] || sudo_cmd=(sudo)
+  echo "kickdyn: installing ${missing[*]}"
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

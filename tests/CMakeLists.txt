@@ -1,0 +1,27 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One Catch2 main for every test executable, compiled once.
+add_library(kickdyn_test_main OBJECT support/catch_main.cpp)
+target_link_libraries(kickdyn_test_main PUBLIC Catch2::Catch2)
+
+# Counting global operator new/delete, linked into every test executable (see support/allocation_counter.hpp).
+add_library(kickdyn_test_support OBJECT support/allocation_counter.cpp)
+target_link_libraries(kickdyn_test_support PUBLIC kickdyn::kickdyn)
+
+# kickdyn_add_test(<name> <sources...> [LIBS <libs...>]): one executable, its Catch2 cases discovered into ctest.
+function(kickdyn_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE kickdyn::kickdyn kickdyn_warnings kickdyn_test_main kickdyn_test_support
+    Catch2::Catch2 ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "unit;${ARG_LABELS}")
+endfunction()
+
+kickdyn_add_test(test_config test_config.cpp)
+kickdyn_add_test(test_eigen_plugin test_eigen_plugin.cpp)
+
+# --- trajectory and kick (foundation issue) ---
+# --- spatial algebra, model, dynamics (balance estimation) ---
+# --- control (balance control) ---
