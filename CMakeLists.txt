@@ -14,6 +14,7 @@ option(KICKDYN_WITH_URDF "Build the optional URDF importer component kickdyn::ur
 option(KICKDYN_WERROR "Treat warnings as errors in kickdyn's own targets" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(GNUInstallDirs)
 
 # The core: include paths, C++17 and Eigen, nothing else (no -march, no EIGEN_* defines, no warning flags).
 add_library(kickdyn INTERFACE)
@@ -24,7 +25,6 @@ target_include_directories(kickdyn INTERFACE
 target_compile_features(kickdyn INTERFACE cxx_std_17)
 target_link_libraries(kickdyn INTERFACE Eigen3::Eigen)
 
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(cmake/KickdynComponents.cmake)
 
