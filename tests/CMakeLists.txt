@@ -4,6 +4,7 @@ include(Catch)
 # One Catch2 main for every test executable, compiled once.
 add_library(kickdyn_test_main OBJECT support/catch_main.cpp)
 target_link_libraries(kickdyn_test_main PUBLIC Catch2::Catch2)
+target_compile_features(kickdyn_test_main PUBLIC cxx_std_17)
 
 # Counting global operator new/delete, linked into every test executable (see support/allocation_counter.hpp).
 add_library(kickdyn_test_support OBJECT support/allocation_counter.cpp)

@@ -11,6 +11,10 @@
 
 using kickdyn::Status;
 
+namespace {
+void* volatile escapedPointer = nullptr;
+}
+
 TEST_CASE("status names are unique snake_case", "[config]") {
   std::set<std::string> names;
   for (int i = 0; i <= static_cast<int>(Status::BalanceLost); ++i) {
@@ -48,6 +52,7 @@ TEST_CASE("the allocation guard sees both operator new and Eigen's heap", "[conf
   {
     kickdyn::test::NoAllocationScope scope;
     std::vector<int> values(16, 1);
+    escapedPointer = values.data();  // observable, so the compiler may not elide the allocation
     CHECK(values.size() == 16);
     CHECK(scope.violations() >= 1);
   }

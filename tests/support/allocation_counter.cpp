@@ -1,3 +1,5 @@
+// Replaces every form of global operator new/delete (plain, array, nothrow, aligned, sized) so that each allocation
+// is counted and every pair matches under AddressSanitizer too.
 #include "allocation_counter.hpp"
 
 #include <atomic>
@@ -6,32 +8,60 @@
 
 namespace {
 std::atomic<std::size_t> allocationCount{0};
+std::atomic<std::size_t> eigenAssertions{0};
 
-void* countedAllocate(std::size_t size) {
+void* tryAllocate(std::size_t size, std::size_t alignment) noexcept {
   allocationCount.fetch_add(1, std::memory_order_relaxed);
-  if (void* memory = std::malloc(size == 0 ? 1 : size)) {
+  if (size == 0) {
+    size = 1;
+  }
+  if (alignment <= alignof(std::max_align_t)) {
+    return std::malloc(size);
+  }
+  const std::size_t rounded = (size + alignment - 1) / alignment * alignment;
+  return std::aligned_alloc(alignment, rounded);
+}
+
+void* allocate(std::size_t size, std::size_t alignment) {
+  if (void* memory = tryAllocate(size, alignment)) {
     return memory;
   }
   throw std::bad_alloc();
 }
 }  // namespace
 
-std::size_t kickdyn::test::globalAllocationCount() noexcept {
-  return allocationCount.load(std::memory_order_relaxed);
+namespace kickdyn::test {
+std::size_t globalAllocationCount() noexcept { return allocationCount.load(std::memory_order_relaxed); }
+void recordEigenAssertion() noexcept { eigenAssertions.fetch_add(1, std::memory_order_relaxed); }
+std::size_t eigenAssertionCount() noexcept { return eigenAssertions.load(std::memory_order_relaxed); }
+}  // namespace kickdyn::test
+
+void* operator new(std::size_t size) { return allocate(size, 0); }
+void* operator new[](std::size_t size) { return allocate(size, 0); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return tryAllocate(size, 0); }
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return tryAllocate(size, 0); }
+void* operator new(std::size_t size, std::align_val_t alignment) {
+  return allocate(size, static_cast<std::size_t>(alignment));
+}
+void* operator new[](std::size_t size, std::align_val_t alignment) {
+  return allocate(size, static_cast<std::size_t>(alignment));
+}
+void* operator new(std::size_t size, std::align_val_t alignment, const std::nothrow_t&) noexcept {
+  return tryAllocate(size, static_cast<std::size_t>(alignment));
+}
+void* operator new[](std::size_t size, std::align_val_t alignment, const std::nothrow_t&) noexcept {
+  return tryAllocate(size, static_cast<std::size_t>(alignment));
 }
 
-void* operator new(std::size_t size) { return countedAllocate(size); }
-void* operator new[](std::size_t size) { return countedAllocate(size); }
 void operator delete(void* memory) noexcept { std::free(memory); }
 void operator delete[](void* memory) noexcept { std::free(memory); }
 void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
 void operator delete[](void* memory, std::size_t) noexcept { std::free(memory); }
-
-namespace {
-std::atomic<std::size_t> eigenAssertions{0};
-}
-
-namespace kickdyn::test {
-void recordEigenAssertion() noexcept { eigenAssertions.fetch_add(1, std::memory_order_relaxed); }
-std::size_t eigenAssertionCount() noexcept { return eigenAssertions.load(std::memory_order_relaxed); }
-}  // namespace kickdyn::test
+void operator delete(void* memory, const std::nothrow_t&) noexcept { std::free(memory); }
+void operator delete[](void* memory, const std::nothrow_t&) noexcept { std::free(memory); }
+void operator delete(void* memory, std::align_val_t) noexcept { std::free(memory); }
+void operator delete[](void* memory, std::align_val_t) noexcept { std::free(memory); }
+void operator delete(void* memory, std::size_t, std::align_val_t) noexcept { std::free(memory); }
+void operator delete[](void* memory, std::size_t, std::align_val_t) noexcept { std::free(memory); }
+void operator delete(void* memory, std::align_val_t, const std::nothrow_t&) noexcept { std::free(memory); }
+void operator delete[](void* memory, std::align_val_t, const std::nothrow_t&) noexcept { std::free(memory); }
