@@ -25,4 +25,5 @@ kickdyn_add_test(test_eigen_plugin test_eigen_plugin.cpp)
 
 # --- trajectory and kick (foundation issue) ---
 # --- spatial algebra, model, dynamics (balance estimation) ---
+kickdyn_add_test(test_nao_model test_nao_model.cpp)
 # --- control (balance control) ---
