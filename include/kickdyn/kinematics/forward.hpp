@@ -1,0 +1,183 @@
+/// @file forward.hpp
+/// Forward kinematics of a Model: pose, spatial velocity and spatial acceleration of every body, in the root (sole)
+/// frame about its origin O; and the pose of any link.
+///
+/// The root is fixed: zero velocity and acceleration. Spatial acceleration (ω̇; v̇_O) is Featherstone's: the classical
+/// acceleration of a body point at p is v̇_O + ω̇×p + ω×(v_O + ω×p). Inputs q, q̇, q̈ are coordinates
+/// (Model::numCoordinates(), rad, rad/s, rad/s²).
+#pragma once
+
+#include "kickdyn/config.hpp"
+#include "kickdyn/model/model.hpp"
+#include "kickdyn/model/workspace.hpp"
+#include "kickdyn/spatial/force.hpp"
+#include "kickdyn/spatial/motion.hpp"
+#include "kickdyn/spatial/transform.hpp"
+#include "kickdyn/status.hpp"
+
+namespace kickdyn {
+
+namespace detail {
+
+/// How much of the forward pass to run: poses only; plus velocities and accelerations; plus each body's wrench
+/// summed into the total; plus the subtree seeds of the derivative pass.
+enum class PassLevel { Poses, Motion, Wrench, Derivatives };
+
+template <typename Scalar>
+using ConstVectorRef = Eigen::Ref<const typename Model<Scalar>::VectorX>;
+
+template <typename Scalar>
+Status checkCoordinates(const Model<Scalar>& model, const ConstVectorRef<Scalar>& values) noexcept {
+  if (values.size() != model.numCoordinates()) {
+    return Status::DimensionMismatch;
+  }
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    if (!isFinite(values(i))) {
+      return Status::InvalidInput;
+    }
+  }
+  return Status::Ok;
+}
+
+template <typename Scalar>
+Status checkMotion(const Model<Scalar>& model, const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& qd,
+                   const ConstVectorRef<Scalar>& qdd) noexcept {
+  if (q.size() != model.numCoordinates() || qd.size() != model.numCoordinates() ||
+      qdd.size() != model.numCoordinates()) {
+    return Status::DimensionMismatch;
+  }
+  for (const auto* values : {&q, &qd, &qdd}) {
+    const Status status = checkCoordinates(model, *values);
+    if (status != Status::Ok) {
+      return status;
+    }
+  }
+  return Status::Ok;
+}
+
+/// One pass from the root to the leaves. v_0 = 0, a_0 = base_acceleration (−g for the dynamics, 0 for kinematics);
+/// v_i = v_λ + S_i θ̇_i, a_i = a_λ + S_i θ̈_i + (v_i × S_i) θ̇_i; body wrench f_i = I_i a_i + v_i ×* I_i v_i.
+/// Returns Σ f_i over all bodies (root included) for the Wrench and Derivatives levels.
+// Featherstone 2008, Table 5.1 (RNEA forward pass), in root coordinates; kickdyn ZMP-derivative note, Sect. 4
+template <PassLevel kLevel, typename Scalar>
+ForceVector<Scalar> forwardPass(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+                                const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& qd,
+                                const ConstVectorRef<Scalar>& qdd,
+                                const MotionVector<Scalar>& base_acceleration) noexcept {
+  using std::cos;
+  using std::sin;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  constexpr bool kMotion = kLevel != PassLevel::Poses;
+  constexpr bool kWrench = kLevel == PassLevel::Wrench || kLevel == PassLevel::Derivatives;
+  constexpr bool kDerivatives = kLevel == PassLevel::Derivatives;
+
+  auto& root = workspace.bodies[0];
+  root.sole_R_body.setIdentity();
+  root.sole_p_body.setZero();
+  root.joint_axis.setZero();
+  root.velocity.setZero();
+  root.acceleration = base_acceleration;
+  ForceVector<Scalar> total = ForceVector<Scalar>::Zero();
+  if constexpr (kWrench) {
+    total = model.rootInertia() * base_acceleration;
+  }
+  if constexpr (kDerivatives) {
+    root.subtree_inertia = model.rootInertia();
+    root.subtree_inertia_rate = SpatialInertia<Scalar>();
+    root.subtree_momentum.setZero();
+    root.subtree_wrench = total;
+  }
+
+  const Eigen::Index count = model.numBodies();
+  for (Eigen::Index i = 1; i < count; ++i) {
+    const JointBody<Scalar>& body = model.body(i);
+    const BodyState<Scalar>& parent = workspace.bodies[static_cast<std::size_t>(body.parent)];
+    BodyState<Scalar>& state = workspace.bodies[static_cast<std::size_t>(i)];
+
+    const Scalar theta = body.multiplier * q(body.coordinate) + body.offset;
+    workspace.theta(i) = theta;
+    const Matrix3 sole_R_joint = parent.sole_R_body * body.parent_R_joint;
+    const Scalar c = cos(theta);
+    const Scalar s = sin(theta);
+    state.sole_R_body.col(0) = c * sole_R_joint.col(0) + s * sole_R_joint.col(1);
+    state.sole_R_body.col(1) = c * sole_R_joint.col(1) - s * sole_R_joint.col(0);
+    state.sole_R_body.col(2) = sole_R_joint.col(2);
+    state.sole_p_body = parent.sole_p_body + parent.sole_R_body * body.parent_p_joint;
+    if constexpr (!kMotion) {
+      continue;
+    } else {
+      const Scalar theta_dot = body.multiplier * qd(body.coordinate);
+      const Scalar theta_ddot = body.multiplier * qdd(body.coordinate);
+      workspace.theta_dot(i) = theta_dot;
+      workspace.theta_ddot(i) = theta_ddot;
+      const Vector3 axis = sole_R_joint.col(2);
+      state.joint_axis.template head<3>() = axis;
+      state.joint_axis.template tail<3>() = state.sole_p_body.cross(axis);
+      state.velocity = parent.velocity + state.joint_axis * theta_dot;
+      state.acceleration =
+          parent.acceleration + state.joint_axis * theta_ddot + crossMotion(state.velocity, state.joint_axis) * theta_dot;
+      if constexpr (kWrench) {
+        // World inertia from the body-frame COM form: c = p + R c_b, J = R Ī Rᵀ + m(|c|²·1 − c cᵀ).
+        SpatialInertia<Scalar> inertia;
+        const Vector3 com = state.sole_p_body + state.sole_R_body * body.com;
+        inertia.mass = body.mass;
+        inertia.first_moment = body.mass * com;
+        inertia.rotational.noalias() = state.sole_R_body * body.inertia_about_com * state.sole_R_body.transpose();
+        inertia.rotational += body.mass * (com.squaredNorm() * Matrix3::Identity() - com * com.transpose());
+        const ForceVector<Scalar> momentum = inertia * state.velocity;
+        const ForceVector<Scalar> wrench = inertia * state.acceleration + crossForce(state.velocity, momentum);
+        total += wrench;
+        if constexpr (kDerivatives) {
+          state.subtree_inertia = inertia;
+          state.subtree_inertia_rate = inertia.rate(state.velocity);
+          state.subtree_momentum = momentum;
+          state.subtree_wrench = wrench;
+        }
+      }
+    }
+  }
+  return total;
+}
+
+}  // namespace detail
+
+/// Poses of every body for the angles q (velocities and accelerations are left as they were).
+template <typename Scalar>
+Status computeForwardKinematics(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+                                const detail::ConstVectorRef<Scalar>& q) noexcept {
+  const Status status = detail::checkCoordinates(model, q);
+  if (status != Status::Ok) {
+    return status;
+  }
+  detail::forwardPass<detail::PassLevel::Poses, Scalar>(model, workspace, q, q, q, MotionVector<Scalar>::Zero());
+  return Status::Ok;
+}
+
+/// Poses, spatial velocities and spatial accelerations of every body for (q, q̇, q̈).
+// Featherstone 2008, eqs. (5.7), (5.8)
+template <typename Scalar>
+Status computeForwardKinematics(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+                                const detail::ConstVectorRef<Scalar>& q, const detail::ConstVectorRef<Scalar>& qd,
+                                const detail::ConstVectorRef<Scalar>& qdd) noexcept {
+  const Status status = detail::checkMotion(model, q, qd, qdd);
+  if (status != Status::Ok) {
+    return status;
+  }
+  detail::forwardPass<detail::PassLevel::Motion, Scalar>(model, workspace, q, qd, qdd, MotionVector<Scalar>::Zero());
+  return Status::Ok;
+}
+
+/// sole_X_link of link `link_index` (Model::linkIndex) from the poses of the last forward kinematics.
+template <typename Scalar>
+PluckerTransform<Scalar> linkPose(const Model<Scalar>& model, const Workspace<Scalar>& workspace,
+                                  Eigen::Index link_index) noexcept {
+  const LinkFrame<Scalar>& link = model.links()[static_cast<std::size_t>(link_index)];
+  const BodyState<Scalar>& body = workspace.bodies[static_cast<std::size_t>(link.body)];
+  PluckerTransform<Scalar> sole_X_link;
+  sole_X_link.rotation.noalias() = body.sole_R_body * link.body_X_link.rotation;
+  sole_X_link.translation = body.sole_p_body + body.sole_R_body * link.body_X_link.translation;
+  return sole_X_link;
+}
+
+}  // namespace kickdyn

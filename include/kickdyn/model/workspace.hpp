@@ -1,0 +1,56 @@
+/// @file workspace.hpp
+/// Every per-cycle buffer of the kinematics and dynamics of one Model, sized once in the constructor.
+///
+/// All quantities are in the root frame (the support sole frame, the world of the dynamics) about its origin O, in
+/// Featherstone's [angular; linear] order: after computeForwardKinematics, body i has the pose sole_R_body,
+/// sole_p_body, the spatial velocity (ω; v_O) and the spatial acceleration (ω̇; v̇_O). The dynamics functions
+/// reuse the same buffers (their accelerations then include the fictitious base acceleration −g).
+#pragma once
+
+#include "kickdyn/config.hpp"
+#include "kickdyn/model/model.hpp"
+#include "kickdyn/spatial/inertia.hpp"
+
+#include <vector>
+
+namespace kickdyn {
+
+template <typename Scalar>
+struct BodyState {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+
+  Matrix3 sole_R_body = Matrix3::Identity();
+  Vector3 sole_p_body = Vector3::Zero();              ///< [m]
+  MotionVector<Scalar> joint_axis = MotionVector<Scalar>::Zero();  ///< S = (ω̂; p×ω̂) of the body's joint
+  MotionVector<Scalar> velocity = MotionVector<Scalar>::Zero();    ///< (ω; v_O) [rad/s; m/s]
+  MotionVector<Scalar> acceleration = MotionVector<Scalar>::Zero();  ///< (ω̇; v̇_O) [rad/s²; m/s²]
+  // Subtree (composite) sums over this body and its descendants, used by the derivative pass.
+  SpatialInertia<Scalar> subtree_inertia;
+  SpatialInertia<Scalar> subtree_inertia_rate;                    ///< Σ İ_i (mass part 0)
+  ForceVector<Scalar> subtree_momentum = ForceVector<Scalar>::Zero();  ///< Σ I_i v_i about O
+  ForceVector<Scalar> subtree_wrench = ForceVector<Scalar>::Zero();    ///< Σ (I_i a_i + v_i ×* I_i v_i)
+};
+
+template <typename Scalar>
+class Workspace {
+ public:
+  explicit Workspace(const Model<Scalar>& model)
+      : bodies(static_cast<std::size_t>(model.numBodies())),
+        theta(model.numBodies()),
+        theta_dot(model.numBodies()),
+        theta_ddot(model.numBodies()) {
+    theta.setZero();
+    theta_dot.setZero();
+    theta_ddot.setZero();
+  }
+
+  /// Per body, index 0 = root (identity pose, zero velocity).
+  std::vector<BodyState<Scalar>, Eigen::aligned_allocator<BodyState<Scalar>>> bodies;
+  /// Joint angle, rate and acceleration per body (index 0 unused), after the mimic coupling.
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> theta;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> theta_dot;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> theta_ddot;
+};
+
+}  // namespace kickdyn

@@ -1,0 +1,122 @@
+// Spatial algebra against the explicit 6×6 matrices of Featherstone 2008, Ch. 2, in float and double.
+#include <catch2/catch.hpp>
+
+#include "kickdyn/spatial/force.hpp"
+#include "kickdyn/spatial/inertia.hpp"
+#include "kickdyn/spatial/motion.hpp"
+#include "kickdyn/spatial/transform.hpp"
+#include "support/approx.hpp"
+
+#include <random>
+
+namespace {
+
+template <typename Scalar>
+struct RandomSpatial {
+  std::mt19937 rng{42};
+  std::uniform_real_distribution<double> uniform{-1.0, 1.0};
+  Eigen::Matrix<Scalar, 6, 1> vector6() {
+    Eigen::Matrix<Scalar, 6, 1> v;
+    for (int i = 0; i < 6; ++i) {
+      v(i) = static_cast<Scalar>(uniform(rng));
+    }
+    return v;
+  }
+  Eigen::Matrix<Scalar, 3, 1> vector3() { return vector6().template head<3>(); }
+  kickdyn::PluckerTransform<Scalar> transform() {
+    const Eigen::Quaterniond q(uniform(rng), uniform(rng), uniform(rng), uniform(rng));
+    return {q.normalized().toRotationMatrix().cast<Scalar>(), vector3()};
+  }
+  kickdyn::SpatialInertia<Scalar> inertia() {
+    const Eigen::Matrix<Scalar, 3, 1> d = vector3().cwiseAbs() + Eigen::Matrix<Scalar, 3, 1>::Constant(Scalar(0.1));
+    const Eigen::Matrix<Scalar, 3, 3> r = transform().rotation;
+    const Eigen::Matrix<Scalar, 3, 3> about_com =
+        r * Eigen::Matrix<Scalar, 3, 1>(d(1) + d(2), d(0) + d(2), d(0) + d(1)).asDiagonal() * r.transpose();
+    return kickdyn::SpatialInertia<Scalar>::fromCom(Scalar(1.5), vector3(), about_com);
+  }
+};
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("cross products equal their 6x6 matrices", "[spatial]", float, double) {
+  using kickdyn::test::IsApprox;
+  RandomSpatial<TestType> random;
+  const TestType tol = kickdyn::test::epsilons<TestType>(50);
+  for (int trial = 0; trial < 10; ++trial) {
+    const auto m1 = random.vector6();
+    const auto m2 = random.vector6();
+    const auto f = random.vector6();
+    CHECK_THAT(kickdyn::crossMotion(m1, m2), IsApprox((kickdyn::crossMotionMatrix(m1) * m2).eval(), tol));
+    CHECK_THAT(kickdyn::crossForce(m1, f), IsApprox((kickdyn::crossForceMatrix(m1) * f).eval(), tol));
+    // Duality: (m × m₂)·f = −m₂·(m ×* f).
+    CHECK(kickdyn::crossMotion(m1, m2).dot(f) == Approx(-m2.dot(kickdyn::crossForce(m1, f))).margin(tol));
+  }
+}
+
+TEMPLATE_TEST_CASE("transforms act like Featherstone's Plücker matrices", "[spatial]", float, double) {
+  using kickdyn::test::IsApprox;
+  using Matrix6 = Eigen::Matrix<TestType, 6, 6>;
+  RandomSpatial<TestType> random;
+  const TestType tol = kickdyn::test::epsilons<TestType>(200);
+  for (int trial = 0; trial < 10; ++trial) {
+    const auto a_X_b = random.transform();
+    const auto b_X_c = random.transform();
+    const Matrix6 x = a_X_b.motionMatrix();
+    const Matrix6 x_force = x.inverse().transpose();
+    const auto m = random.vector6();
+    const auto f = random.vector6();
+    CHECK_THAT(a_X_b.applyToMotion(m), IsApprox((x * m).eval(), tol));
+    CHECK_THAT(a_X_b.applyToForce(f), IsApprox((x_force * f).eval(), tol));
+    CHECK_THAT((a_X_b * b_X_c).motionMatrix(), IsApprox((x * b_X_c.motionMatrix()).eval(), tol));
+    CHECK_THAT(a_X_b.inverse().motionMatrix(), IsApprox(x.inverse().eval(), tol));
+    // Inertia: I_a = X* I_b X⁻¹ (Featherstone 2008, eq. (2.66)).
+    const auto inertia = random.inertia();
+    const Matrix6 expected = x_force * inertia.matrix() * x.inverse();
+    CHECK_THAT(a_X_b.applyToInertia(inertia).matrix(), IsApprox(expected, tol));
+  }
+}
+
+TEMPLATE_TEST_CASE("spatial inertia: product, COM form, rate", "[spatial]", float, double) {
+  using kickdyn::test::IsApprox;
+  RandomSpatial<TestType> random;
+  const TestType tol = kickdyn::test::epsilons<TestType>(200);
+  for (int trial = 0; trial < 10; ++trial) {
+    const auto inertia = random.inertia();
+    const auto v = random.vector6();
+    CHECK_THAT(inertia * v, IsApprox((inertia.matrix() * v).eval(), tol));
+    const auto round_trip =
+        kickdyn::SpatialInertia<TestType>::fromCom(inertia.mass, inertia.com(), inertia.inertiaAboutCom());
+    CHECK_THAT(round_trip.matrix(), IsApprox(inertia.matrix(), tol));
+    // İ = v×* I − I v× (Carpentier & Mansard 2018) and it is the time derivative of the moving body's inertia.
+    const Eigen::Matrix<TestType, 6, 6> rate_matrix =
+        kickdyn::crossForceMatrix(v) * inertia.matrix() - inertia.matrix() * kickdyn::crossMotionMatrix(v);
+    CHECK_THAT(inertia.rate(v).matrix(), IsApprox(rate_matrix, tol));
+  }
+}
+
+TEST_CASE("inertia rate is the time derivative of a moving body's inertia", "[spatial]") {
+  using kickdyn::test::IsApprox;
+  RandomSpatial<double> random;
+  const auto body = random.inertia();
+  const auto v = random.vector6();
+  // Moving with the constant spatial velocity v for a time t, to first order: rotation by ω t, translation v_O t.
+  // The O(t²) error of that step is even in t and cancels in the central difference.
+  auto moved = [&](double t) {
+    const Eigen::Vector3d w = v.head<3>();
+    const kickdyn::PluckerTransform<double> x{kickdyn::rotationAbout<double>(w.normalized(), w.norm() * t),
+                                              v.tail<3>() * t};
+    return x.applyToInertia(body);
+  };
+  const double h = 1e-5;
+  const Eigen::Matrix<double, 6, 6> numeric = (moved(h).matrix() - moved(-h).matrix()) / (2 * h);
+  CHECK_THAT(body.rate(v).matrix(), IsApprox(numeric, 1e-7, 1e-7));
+}
+
+TEMPLATE_TEST_CASE("rotationAbout matches Eigen's AngleAxis", "[spatial]", float, double) {
+  using kickdyn::test::IsApprox;
+  RandomSpatial<TestType> random;
+  const Eigen::Matrix<TestType, 3, 1> axis = random.vector3().normalized();
+  const TestType angle = TestType(0.7);
+  CHECK_THAT(kickdyn::rotationAbout(axis, angle),
+             IsApprox(Eigen::AngleAxis<TestType>(angle, axis).toRotationMatrix(), kickdyn::test::epsilons<TestType>(20)));
+}
