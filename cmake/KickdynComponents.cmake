@@ -7,8 +7,9 @@ if(KICKDYN_WITH_URDF)
     add_library(kickdyn_urdf INTERFACE)
     add_library(kickdyn::urdf ALIAS kickdyn_urdf)
     set_target_properties(kickdyn_urdf PROPERTIES EXPORT_NAME urdf)
-    target_link_libraries(kickdyn_urdf INTERFACE kickdyn ${urdfdom_LIBRARIES})
-    target_include_directories(kickdyn_urdf SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
+    # urdfdom's imported target carries its include directories, TinyXML and console_bridge (all used by
+    # kickdyn/urdf/urdf.hpp); naming the target keeps absolute library paths out of the exported targets.
+    target_link_libraries(kickdyn_urdf INTERFACE kickdyn urdfdom::urdfdom_model)
     install(TARGETS kickdyn_urdf EXPORT kickdynUrdfTargets)
     install(EXPORT kickdynUrdfTargets NAMESPACE kickdyn:: DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/kickdyn)
     set(KICKDYN_HAS_URDF ON)

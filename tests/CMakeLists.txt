@@ -31,4 +31,7 @@ kickdyn_add_test(test_nao_model test_nao_model.cpp)
 if(KICKDYN_HAS_URDF)
   kickdyn_add_test(test_urdf test_urdf.cpp LIBS kickdyn::urdf)
 endif()
+if(KICKDYN_HAS_URDF)
+  kickdyn_add_test(test_urdf test_urdf.cpp LIBS kickdyn::urdf)
+endif()
 # --- control (balance control) ---
