@@ -24,13 +24,11 @@ kickdyn_add_test(test_config test_config.cpp)
 kickdyn_add_test(test_eigen_plugin test_eigen_plugin.cpp)
 
 # --- trajectory and kick (foundation issue) ---
+kickdyn_add_test(test_clamped_bspline test_clamped_bspline.cpp)
 # --- spatial algebra, model, dynamics (balance estimation) ---
 kickdyn_add_test(test_spatial test_spatial.cpp)
 kickdyn_add_test(test_model test_model.cpp)
 kickdyn_add_test(test_nao_model test_nao_model.cpp)
-if(KICKDYN_HAS_URDF)
-  kickdyn_add_test(test_urdf test_urdf.cpp LIBS kickdyn::urdf)
-endif()
 if(KICKDYN_HAS_URDF)
   kickdyn_add_test(test_urdf test_urdf.cpp LIBS kickdyn::urdf)
 endif()
