@@ -7,4 +7,5 @@
 // Parts register themselves below, in data-flow order.
 // @trajectory
 // @dynamics
+#include "kickdyn/robots/nao.hpp"
 // @control
