@@ -54,6 +54,13 @@ Eigen::Quaterniond randomRotation(std::mt19937& generator) {
   return Eigen::Quaterniond(normal(generator), normal(generator), normal(generator), normal(generator)).normalized();
 }
 
+/// <mass> and an <inertia> with iyy = 1 and ixz = iyz = 0.
+std::string massAndInertia(const std::string& mass, const std::string& ixx, const std::string& ixy,
+                           const std::string& izz) {
+  return "<mass value=\"" + mass + "\"/><inertia ixx=\"" + ixx + "\" ixy=\"" + ixy +
+         "\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"" + izz + "\"/>";
+}
+
 void requireRefusal(const std::string& xml, const std::string& fragment) {
   INFO(xml);
   try {
@@ -109,7 +116,8 @@ TEST_CASE("URDF import reads joints, origins, axes, limits, mimics and keeps doc
   const std::string xml = robotWith(R"(
   <link name="root"/>
   <link name="upper">
-    <visual><geometry><mesh filename="package://missing/upper.dae"/></geometry><material name="odd"/></visual>
+    <visual><origin xyz="nan 0 0"/><geometry><mesh filename="package://missing/upper.dae"/></geometry>
+      <material name="odd"/></visual>
     <collision><geometry><box size="not numbers"/></geometry></collision>
     <inertial><origin xyz="0.1 0.2 0.3"/><mass value="2.5"/>
       <inertia ixx="0.04" ixy="0.001" ixz="-0.002" iyy="0.05" iyz="0.003" izz="0.06"/></inertial>
@@ -263,27 +271,27 @@ TEST_CASE("URDF import refuses bad input with a clear message", "[urdf]") {
     requireRefusal(withJoint("hinge"), "joint 'j' has unknown type 'hinge'");
   }
   SECTION("zero or negative mass") {
-    requireRefusal(withInertial("<mass value=\"0\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>"),
-                   "link 'arm' has an <inertial> with mass 0.000000 kg (must be positive");
-    requireRefusal(withInertial("<mass value=\"-2\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>"),
-                   "link 'arm' has an <inertial> with mass -2.000000 kg");
+    requireRefusal(withInertial(massAndInertia("0", "1", "0", "1")),
+                   "link 'arm' has an <inertial> with mass 0 kg (must be positive");
+    requireRefusal(withInertial(massAndInertia("-2", "1", "0", "1")),
+                   "link 'arm' has an <inertial> with mass -2 kg");
   }
   SECTION("inertia not positive definite") {
-    requireRefusal(withInertial("<mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"0\"/>"),
+    requireRefusal(withInertial(massAndInertia("1", "1", "0", "0")),
                    "link 'arm' has an inertia that is not positive definite");
-    requireRefusal(withInertial("<mass value=\"1\"/><inertia ixx=\"1\" ixy=\"2\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>"),
+    requireRefusal(withInertial(massAndInertia("1", "1", "2", "1")),
                    "link 'arm' has an inertia that is not positive definite");
   }
   SECTION("positive definite but not physical (triangle inequality)") {
-    requireRefusal(withInertial("<mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"3\"/>"),
+    requireRefusal(withInertial(massAndInertia("1", "1", "0", "3")),
                    "link 'arm' has an inertia that is not physical");
   }
   SECTION("non-finite numbers") {
     requireRefusal(withJoint("revolute", "<origin xyz=\"0 nan 0\"/>"),
                    "joint 'j': <origin xyz=\"0 nan 0\"> holds a non-finite number");
-    requireRefusal(withInertial("<mass value=\"inf\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>"),
+    requireRefusal(withInertial(massAndInertia("inf", "1", "0", "1")),
                    "link 'arm': <mass value=\"inf\"> holds a non-finite number");
-    requireRefusal(withInertial("<mass value=\"1\"/><inertia ixx=\"1e999\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>"),
+    requireRefusal(withInertial(massAndInertia("1", "1e999", "0", "1")),
                    "link 'arm': <inertia ixx=\"1e999\"> holds a non-finite number");
     requireRefusal(withJoint("revolute", "", "<limit lower=\"-INF\" upper=\"1\" effort=\"1\" velocity=\"1\"/>"),
                    "joint 'j': <limit lower=\"-INF\"> holds a non-finite number");

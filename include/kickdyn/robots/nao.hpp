@@ -83,7 +83,7 @@ inline Timing timing(Version version) noexcept {
 
 namespace detail {
 
-inline LinkDescription link(std::string name, double mass, const Eigen::Vector3d& com, double ixx, double iyy,
+inline LinkDescription makeLink(std::string name, double mass, const Eigen::Vector3d& com, double ixx, double iyy,
                             double izz, double ixy, double ixz, double iyz) {
   LinkDescription description;
   description.name = std::move(name);
@@ -93,7 +93,7 @@ inline LinkDescription link(std::string name, double mass, const Eigen::Vector3d
   return description;
 }
 
-inline JointDescription revolute(std::string name, std::string parent, std::string child,
+inline JointDescription makeRevolute(std::string name, std::string parent, std::string child,
                                  const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, double lower,
                                  double upper, double velocity_limit, double effort_limit) {
   JointDescription joint;
@@ -110,7 +110,7 @@ inline JointDescription revolute(std::string name, std::string parent, std::stri
   return joint;
 }
 
-inline JointDescription fixed(std::string name, std::string parent, std::string child,
+inline JointDescription makeFixed(std::string name, std::string parent, std::string child,
                               const Eigen::Vector3d& origin) {
   JointDescription joint;
   joint.name = std::move(name);
@@ -134,7 +134,7 @@ inline std::string mirroredName(const std::string& name) {
 
 inline Eigen::Matrix3d mirrorY() { return Eigen::Vector3d(1.0, -1.0, 1.0).asDiagonal(); }
 
-inline LinkDescription mirrored(const LinkDescription& left) {
+inline LinkDescription mirroredLink(const LinkDescription& left) {
   LinkDescription right = left;
   right.name = mirroredName(left.name);
   right.com = mirrorY() * left.com;
@@ -142,7 +142,7 @@ inline LinkDescription mirrored(const LinkDescription& left) {
   return right;
 }
 
-inline JointDescription mirrored(const JointDescription& left) {
+inline JointDescription mirroredJoint(const JointDescription& left) {
   JointDescription right = left;
   right.name = mirroredName(left.name);
   right.parent = mirroredName(left.parent);
@@ -166,10 +166,10 @@ inline JointDescription mirrored(const JointDescription& left) {
 /// right arm, left leg, right leg, as B-Human's `Joints`), 2 fixed sole joints. V6 differs from V5 only in the
 /// head: mass 659.37 g and COM (1.09, 1.46, 57.19) mm (BH19); its inertia is not published and is kept at V5's.
 inline RobotDescription description(Version version) {
-  using detail::fixed;
-  using detail::link;
-  using detail::revolute;
   using Eigen::Vector3d;
+  const auto link = detail::makeLink;  // short local names keep the tables below readable
+  const auto revolute = detail::makeRevolute;
+  const auto fixed = detail::makeFixed;
   namespace d = dimensions;
   const Vector3d x = Vector3d::UnitX();
   const Vector3d y = Vector3d::UnitY();
@@ -215,7 +215,7 @@ inline RobotDescription description(Version version) {
   };
 
   // Origins (AL-links), axes, limits [rad] and velocity [rad/s] / effort [N m] limits (URDF5).
-  const Vector3d hip_yaw_pitch_axis(0.0, 1.0, -1.0);  // 45° in the y–z plane, normalised by revolute()
+  const Vector3d hip_yaw_pitch_axis(0.0, 1.0, -1.0);  // 45° in the y–z plane, normalised by makeRevolute()
   const std::vector<JointDescription> head_joints = {
       revolute("HeadYaw", "torso", "Neck", Vector3d(0.0, 0.0, d::neck_offset_z), z, -2.08567, 2.08567, 8.268, 1.547),
       revolute("HeadPitch", "Neck", "Head", zero, y, -0.671952, 0.514872, 7.194, 1.532),
@@ -250,10 +250,10 @@ inline RobotDescription description(Version version) {
   auto addLimb = [&robot](const std::vector<LinkDescription>& links, const std::vector<JointDescription>& joints,
                           bool mirror) {
     for (const auto& l : links) {
-      robot.links.push_back(mirror ? detail::mirrored(l) : l);
+      robot.links.push_back(mirror ? detail::mirroredLink(l) : l);
     }
     for (const auto& j : joints) {
-      robot.joints.push_back(mirror ? detail::mirrored(j) : j);
+      robot.joints.push_back(mirror ? detail::mirroredJoint(j) : j);
     }
   };
   addLimb(left_arm, left_arm_joints, false);

@@ -184,7 +184,9 @@ inline LinkDescription toLink(const ::urdf::Link& link) {
   const ::urdf::Inertial& inertial = *link.inertial;
   const std::string label = "link '" + link.name + "'";
   if (!(inertial.mass > 0.0)) {
-    fail(label + " has an <inertial> with mass " + std::to_string(inertial.mass) +
+    std::ostringstream mass;
+    mass << inertial.mass;
+    fail(label + " has an <inertial> with mass " + mass.str() +
          " kg (must be positive; leave out <inertial> for a massless link)");
   }
   Eigen::Matrix3d inertia;
@@ -254,7 +256,11 @@ inline RobotDescription parseString(const std::string& xml) {
          (robot == nullptr ? std::string("missing") : "<" + robot->ValueStr() + ">") + ", not <robot>");
   }
   const detail::DocumentOrder order = detail::checkStructure(robot);
-  detail::checkFinite(robot);
+  for (const char* tag : {"link", "joint"}) {
+    for (const TiXmlElement* e = robot->FirstChildElement(tag); e != nullptr; e = e->NextSiblingElement(tag)) {
+      detail::checkFinite(e);
+    }
+  }
 
   std::string stripped;
   stripped << document;
@@ -270,7 +276,8 @@ inline RobotDescription parseString(const std::string& xml) {
     urdfdom_messages = capture.messages();
   }
   if (!model) {
-    fail("urdfdom refused the model: " + (urdfdom_messages.empty() ? std::string("no reason given") : urdfdom_messages));
+    fail("urdfdom refused the model: " +
+         (urdfdom_messages.empty() ? std::string("no reason given") : urdfdom_messages));
   }
 
   RobotDescription description;
