@@ -1,0 +1,143 @@
+/// @file zmp_derivatives.hpp
+/// Analytic derivatives of the ground wrench and the ZMP with respect to every coordinate's angle, rate and
+/// acceleration, in one forward and one backward pass over the tree (O(n), no finite differences).
+///
+/// Layout: the wrench derivatives are 6×n with rows (τ_x, τ_y, τ_z, f_x, f_y, f_z) (Featherstone order, sole frame,
+/// moment about the sole origin); the ZMP derivatives are 2×n with rows (p_x, p_y). Column j is coordinate j of the
+/// Model (for a coupled mimic joint its contribution is added to the column of the joint it follows, times the
+/// multiplier). Units: per rad, per rad/s, per rad/s².
+#pragma once
+
+#include "kickdyn/config.hpp"
+#include "kickdyn/dynamics/ground_wrench.hpp"
+#include "kickdyn/dynamics/zmp.hpp"
+#include "kickdyn/kinematics/forward.hpp"
+#include "kickdyn/model/model.hpp"
+#include "kickdyn/model/workspace.hpp"
+#include "kickdyn/spatial/force.hpp"
+#include "kickdyn/spatial/motion.hpp"
+#include "kickdyn/status.hpp"
+
+namespace kickdyn {
+
+/// Result buffers of computeZmpDerivatives, sized for one Model in the constructor.
+template <typename Scalar>
+class ZmpDerivatives {
+ public:
+  using WrenchJacobian = Eigen::Matrix<Scalar, 6, Eigen::Dynamic>;
+  using ZmpJacobian = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+
+  explicit ZmpDerivatives(const Model<Scalar>& model)
+      : dwrench_dq(6, model.numCoordinates()),
+        dwrench_dqd(6, model.numCoordinates()),
+        dwrench_dqdd(6, model.numCoordinates()),
+        dzmp_dq(2, model.numCoordinates()),
+        dzmp_dqd(2, model.numCoordinates()),
+        dzmp_dqdd(2, model.numCoordinates()) {
+    dwrench_dq.setZero();
+    dwrench_dqd.setZero();
+    dwrench_dqdd.setZero();
+    dzmp_dq.setZero();
+    dzmp_dqd.setZero();
+    dzmp_dqdd.setZero();
+  }
+
+  GroundWrench<Scalar> wrench;                                      ///< the ground wrench itself
+  Eigen::Matrix<Scalar, 2, 1> zmp = Eigen::Matrix<Scalar, 2, 1>::Zero();  ///< [m], NaN without ground contact
+  WrenchJacobian dwrench_dq;    ///< ∂(τ; f)/∂q
+  WrenchJacobian dwrench_dqd;   ///< ∂(τ; f)/∂q̇
+  WrenchJacobian dwrench_dqdd;  ///< ∂(τ; f)/∂q̈
+  ZmpJacobian dzmp_dq;          ///< ∂p/∂q [m/rad], NaN without ground contact
+  ZmpJacobian dzmp_dqd;         ///< ∂p/∂q̇
+  ZmpJacobian dzmp_dqdd;        ///< ∂p/∂q̈
+};
+
+namespace detail {
+
+/// ∂p/∂x from ∂W/∂x by the quotient rule: ∂p_x = −(∂τ_y + p_x ∂f_z)/f_z, ∂p_y = (∂τ_x − p_y ∂f_z)/f_z.
+// Wenk & Röfer 2014, eq. (10)
+template <typename Scalar>
+void zmpJacobianFromWrenchJacobian(const Eigen::Matrix<Scalar, 6, Eigen::Dynamic>& dwrench,
+                                   const Eigen::Matrix<Scalar, 2, 1>& zmp, const Scalar& inverse_fz,
+                                   Eigen::Matrix<Scalar, 2, Eigen::Dynamic>& dzmp) noexcept {
+  for (Eigen::Index j = 0; j < dwrench.cols(); ++j) {
+    dzmp(0, j) = -(dwrench(1, j) + zmp(0) * dwrench(5, j)) * inverse_fz;
+    dzmp(1, j) = (dwrench(0, j) - zmp(1) * dwrench(5, j)) * inverse_fz;
+  }
+}
+
+}  // namespace detail
+
+/// Ground wrench, ZMP and all their first derivatives for the joint motion (q, q̇, q̈).
+///
+/// Per joint j with axis S_j, u_j = S_j × v_j and the subtree sums I^c, İ^c, h^c, F (kickdyn ZMP-derivative note,
+/// eqs. (D1)–(D3)):
+///   ∂W/∂θ̈_j = I^c S,   ∂W/∂θ̇_j = İ^c S − 2 I^c u + S ×* h^c,
+///   ∂W/∂θ_j = S ×* F − I^c (S × a_j − u × v_j) − u ×* h^c − İ^c u.
+/// Returns Ok, or NoGroundContact (wrench and its derivatives valid, ZMP and its derivatives NaN), or an input error.
+// Wenk & Röfer 2014, eqs. (9), (10); kickdyn ZMP-derivative note, Sects. 3–5
+template <typename Scalar>
+Status computeZmpDerivatives(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+                             const detail::ConstVectorRef<Scalar>& q, const detail::ConstVectorRef<Scalar>& qd,
+                             const detail::ConstVectorRef<Scalar>& qdd, const ZmpSettings<Scalar>& settings,
+                             ZmpDerivatives<Scalar>& result) noexcept {
+  const Status input_status = detail::checkMotion(model, q, qd, qdd);
+  if (input_status != Status::Ok) {
+    return input_status;
+  }
+  if (result.dwrench_dq.cols() != model.numCoordinates() || result.dzmp_dq.cols() != model.numCoordinates() ||
+      static_cast<Eigen::Index>(workspace.bodies.size()) != model.numBodies()) {
+    return Status::DimensionMismatch;
+  }
+  if (!detail::allFiniteScalars(settings.gravity) || !isFinite(settings.min_vertical_force_ratio)) {
+    return Status::InvalidInput;
+  }
+  const ForceVector<Scalar> total = detail::forwardPass<detail::PassLevel::Derivatives, Scalar>(
+      model, workspace, q, qd, qdd, detail::gravityBaseAcceleration(settings.gravity));
+  result.wrench.moment = total.template head<3>();
+  result.wrench.force = total.template tail<3>();
+
+  result.dwrench_dq.setZero();
+  result.dwrench_dqd.setZero();
+  result.dwrench_dqdd.setZero();
+  for (Eigen::Index i = model.numBodies() - 1; i >= 1; --i) {
+    const JointBody<Scalar>& body = model.body(i);
+    BodyState<Scalar>& state = workspace.bodies[static_cast<std::size_t>(i)];
+    const MotionVector<Scalar>& s = state.joint_axis;
+    const MotionVector<Scalar> u = crossMotion(s, state.velocity);
+    const SpatialInertia<Scalar>& inertia = state.subtree_inertia;
+    const SpatialInertia<Scalar>& inertia_rate = state.subtree_inertia_rate;
+    const ForceVector<Scalar> i_u = inertia * u;
+    const ForceVector<Scalar> d_dthetadd = inertia * s;
+    const ForceVector<Scalar> d_dthetad =
+        inertia_rate * s - Scalar(2) * i_u + crossForce(s, state.subtree_momentum);
+    const MotionVector<Scalar> base_change = crossMotion(s, state.acceleration) - crossMotion(u, state.velocity);
+    const ForceVector<Scalar> d_dtheta = crossForce(s, state.subtree_wrench) - inertia * base_change -
+                                         crossForce(u, state.subtree_momentum) - inertia_rate * u;
+    const Scalar k = body.multiplier;
+    result.dwrench_dqdd.col(body.coordinate) += k * d_dthetadd;
+    result.dwrench_dqd.col(body.coordinate) += k * d_dthetad;
+    result.dwrench_dq.col(body.coordinate) += k * d_dtheta;
+
+    BodyState<Scalar>& parent = workspace.bodies[static_cast<std::size_t>(body.parent)];
+    parent.subtree_inertia += inertia;
+    parent.subtree_inertia_rate += inertia_rate;
+    parent.subtree_momentum += state.subtree_momentum;
+    parent.subtree_wrench += state.subtree_wrench;
+  }
+
+  const Status zmp_status = zmpFromWrench(result.wrench, minimumVerticalForce(model, settings), result.zmp);
+  if (zmp_status != Status::Ok) {
+    result.dzmp_dq.setConstant(detail::quietNaN<Scalar>());
+    result.dzmp_dqd.setConstant(detail::quietNaN<Scalar>());
+    result.dzmp_dqdd.setConstant(detail::quietNaN<Scalar>());
+    return zmp_status;
+  }
+  const Scalar inverse_fz = Scalar(1) / result.wrench.force(2);
+  detail::zmpJacobianFromWrenchJacobian(result.dwrench_dq, result.zmp, inverse_fz, result.dzmp_dq);
+  detail::zmpJacobianFromWrenchJacobian(result.dwrench_dqd, result.zmp, inverse_fz, result.dzmp_dqd);
+  detail::zmpJacobianFromWrenchJacobian(result.dwrench_dqdd, result.zmp, inverse_fz, result.dzmp_dqdd);
+  return Status::Ok;
+}
+
+}  // namespace kickdyn

@@ -1,0 +1,261 @@
+// Analytic ground-wrench and ZMP derivatives against central differences and against forward-mode
+// Eigen::AutoDiffScalar, on seeded random trees of several shapes and roots; the mimic chain rule; static limits.
+#include <catch2/catch.hpp>
+
+#include "kickdyn/dynamics/zmp.hpp"
+#include "kickdyn/dynamics/zmp_derivatives.hpp"
+// After config.hpp: the unsupported module needs Eigen/Core first.
+#include <unsupported/Eigen/AutoDiff>
+
+#include "support/approx.hpp"
+#include "support/central_difference.hpp"
+#include "support/random_tree.hpp"
+
+using kickdyn::Status;
+using kickdyn::test::IsApprox;
+using kickdyn::test::TreeShape;
+
+namespace {
+
+const TreeShape kShapes[] = {TreeShape::Chain, TreeShape::Star, TreeShape::Binary, TreeShape::Humanoid,
+                             TreeShape::RandomRecursive};
+
+/// (τ; f; p) as one vector, the function whose Jacobian the analytic code gives.
+Eigen::VectorXd wrenchAndZmp(const kickdyn::Model<double>& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                             const Eigen::VectorXd& qdd) {
+  kickdyn::Workspace<double> workspace(model);
+  kickdyn::GroundWrench<double> wrench;
+  Eigen::Vector2d zmp = Eigen::Vector2d::Zero();
+  const Status status = kickdyn::computeZmp(model, workspace, q, qd, qdd, kickdyn::ZmpSettings<double>{}, wrench, zmp);
+  REQUIRE(status == Status::Ok);
+  Eigen::VectorXd out(8);
+  out << wrench.spatial(), zmp;
+  return out;
+}
+
+struct Jacobians {
+  Eigen::MatrixXd dq, dqd, dqdd;  // 8×n: rows τ, f, p
+};
+
+Jacobians analytic(const kickdyn::ZmpDerivatives<double>& d) {
+  Jacobians j;
+  j.dq.resize(8, d.dwrench_dq.cols());
+  j.dqd.resizeLike(j.dq);
+  j.dqdd.resizeLike(j.dq);
+  j.dq << d.dwrench_dq, d.dzmp_dq;
+  j.dqd << d.dwrench_dqd, d.dzmp_dqd;
+  j.dqdd << d.dwrench_dqdd, d.dzmp_dqdd;
+  return j;
+}
+
+/// A state with a clearly positive vertical force, so that the ZMP quotient is well conditioned.
+kickdyn::test::RandomMotion supportedMotion(const kickdyn::Model<double>& model, std::uint32_t seed) {
+  for (std::uint32_t attempt = 0;; ++attempt) {
+    const auto motion = kickdyn::test::randomMotion(seed + 1000 * attempt, model.numCoordinates(), 0.3);
+    if (wrenchAndZmp(model, motion.q, motion.qd, motion.qdd)(5) > 0.25 * model.totalMass() * 9.81) {
+      return motion;
+    }
+  }
+}
+
+double relativeError(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected) {
+  return (actual - expected).cwiseAbs().maxCoeff() / std::max(1.0, expected.cwiseAbs().maxCoeff());
+}
+
+}  // namespace
+
+TEST_CASE("wrench and ZMP derivatives equal central differences", "[dynamics][derivatives]") {
+  for (TreeShape shape : kShapes) {
+    for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+      kickdyn::test::RandomTreeOptions options;
+      options.shape = shape;
+      options.links = 10;
+      options.with_mimic = seed == 3;
+      const auto robot = kickdyn::test::randomTree(seed, options);
+      for (const std::string root : {"link0", "link6"}) {
+        INFO(robot.name << " rooted at " << root);
+        const kickdyn::Model<double> model(robot, root);
+        kickdyn::Workspace<double> workspace(model);
+        kickdyn::ZmpDerivatives<double> derivatives(model);
+        const auto motion = supportedMotion(model, seed);
+        REQUIRE(kickdyn::computeZmpDerivatives(model, workspace, motion.q, motion.qd, motion.qdd,
+                                               kickdyn::ZmpSettings<double>{}, derivatives) == Status::Ok);
+        const Jacobians j = analytic(derivatives);
+        const double h = 1e-5;
+        const auto fd_q = kickdyn::test::centralDifferenceJacobian(
+            [&](const Eigen::VectorXd& x) { return wrenchAndZmp(model, x, motion.qd, motion.qdd); }, motion.q, h);
+        const auto fd_qd = kickdyn::test::centralDifferenceJacobian(
+            [&](const Eigen::VectorXd& x) { return wrenchAndZmp(model, motion.q, x, motion.qdd); }, motion.qd, h);
+        const auto fd_qdd = kickdyn::test::centralDifferenceJacobian(
+            [&](const Eigen::VectorXd& x) { return wrenchAndZmp(model, motion.q, motion.qd, x); }, motion.qdd, h);
+        CHECK(relativeError(j.dq, fd_q) < 1e-7);
+        CHECK(relativeError(j.dqd, fd_qd) < 1e-7);
+        CHECK(relativeError(j.dqdd, fd_qdd) < 1e-7);
+        CHECK_THAT(derivatives.wrench.spatial(), IsApprox(wrenchAndZmp(model, motion.q, motion.qd, motion.qdd)
+                                                              .head<6>()
+                                                              .eval(),
+                                                          1e-12, 1e-12));
+      }
+    }
+  }
+}
+
+TEST_CASE("wrench and ZMP derivatives equal forward-mode automatic differentiation", "[dynamics][derivatives]") {
+  using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
+  using DualVector = Eigen::Matrix<Dual, Eigen::Dynamic, 1>;
+  for (TreeShape shape : kShapes) {
+    kickdyn::test::RandomTreeOptions options;
+    options.shape = shape;
+    options.links = 11;
+    options.with_mimic = true;
+    const auto robot = kickdyn::test::randomTree(40 + static_cast<std::uint32_t>(shape), options);
+    INFO(robot.name);
+    const kickdyn::Model<double> model(robot, "link7");
+    const kickdyn::Model<Dual> dual_model(robot, "link7");
+    kickdyn::Workspace<double> workspace(model);
+    kickdyn::Workspace<Dual> dual_workspace(dual_model);
+    kickdyn::ZmpDerivatives<double> derivatives(model);
+    const auto motion = supportedMotion(model, 5);
+    REQUIRE(kickdyn::computeZmpDerivatives(model, workspace, motion.q, motion.qd, motion.qdd,
+                                           kickdyn::ZmpSettings<double>{}, derivatives) == Status::Ok);
+    const Jacobians j = analytic(derivatives);
+    const Eigen::Index n = model.numCoordinates();
+    Jacobians ad{Eigen::MatrixXd(8, n), Eigen::MatrixXd(8, n), Eigen::MatrixXd(8, n)};
+    for (int which = 0; which < 3; ++which) {
+      for (Eigen::Index k = 0; k < n; ++k) {
+        DualVector q = motion.q.cast<Dual>(), qd = motion.qd.cast<Dual>(), qdd = motion.qdd.cast<Dual>();
+        DualVector& seeded = which == 0 ? q : (which == 1 ? qd : qdd);
+        seeded(k).derivatives()(0) = 1.0;
+        kickdyn::GroundWrench<Dual> wrench;
+        Eigen::Matrix<Dual, 2, 1> zmp;
+        REQUIRE(kickdyn::computeZmp(dual_model, dual_workspace, q, qd, qdd, kickdyn::ZmpSettings<Dual>{}, wrench,
+                                    zmp) == Status::Ok);
+        Eigen::MatrixXd& column = which == 0 ? ad.dq : (which == 1 ? ad.dqd : ad.dqdd);
+        const kickdyn::ForceVector<Dual> w = wrench.spatial();
+        for (int r = 0; r < 6; ++r) {
+          column(r, k) = w(r).derivatives()(0);
+        }
+        column(6, k) = zmp(0).derivatives()(0);
+        column(7, k) = zmp(1).derivatives()(0);
+      }
+    }
+    CHECK_THAT(j.dq, IsApprox(ad.dq, 1e-11, 1e-11));
+    CHECK_THAT(j.dqd, IsApprox(ad.dqd, 1e-11, 1e-11));
+    CHECK_THAT(j.dqdd, IsApprox(ad.dqdd, 1e-11, 1e-11));
+  }
+}
+
+TEST_CASE("coupled mimic columns are the chain rule of the independent columns", "[dynamics][derivatives]") {
+  kickdyn::test::RandomTreeOptions options;
+  options.shape = TreeShape::Humanoid;
+  options.links = 12;
+  options.with_mimic = true;
+  const auto robot = kickdyn::test::randomTree(77, options);
+  const kickdyn::Model<double> coupled(robot, "link9", kickdyn::MimicHandling::Coupled);
+  const kickdyn::Model<double> independent(robot, "link9", kickdyn::MimicHandling::Independent);
+  std::string mimic_name, leader_name;
+  double k = 0, c = 0;
+  for (const auto& joint : robot.joints) {
+    if (joint.mimic) {
+      mimic_name = joint.name;
+      leader_name = joint.mimic->joint;
+      k = joint.mimic->multiplier;
+      c = joint.mimic->offset;
+    }
+  }
+  const auto motion = kickdyn::test::randomMotion(3, coupled.numCoordinates(), 0.3);
+  // The same physical motion in independent coordinates.
+  Eigen::VectorXd q(independent.numCoordinates()), qd(q.size()), qdd(q.size());
+  for (Eigen::Index i = 0; i < independent.numCoordinates(); ++i) {
+    const std::string& name = independent.coordinateName(i);
+    if (name == mimic_name) {
+      const Eigen::Index leader = *coupled.coordinateIndex(leader_name);
+      q(i) = k * motion.q(leader) + c;
+      qd(i) = k * motion.qd(leader);
+      qdd(i) = k * motion.qdd(leader);
+    } else {
+      const Eigen::Index from = *coupled.coordinateIndex(name);
+      q(i) = motion.q(from);
+      qd(i) = motion.qd(from);
+      qdd(i) = motion.qdd(from);
+    }
+  }
+  kickdyn::Workspace<double> coupled_workspace(coupled), independent_workspace(independent);
+  kickdyn::ZmpDerivatives<double> dc(coupled), di(independent);
+  const kickdyn::ZmpSettings<double> settings;
+  const Status sc = kickdyn::computeZmpDerivatives(coupled, coupled_workspace, motion.q, motion.qd, motion.qdd,
+                                                   settings, dc);
+  const Status si = kickdyn::computeZmpDerivatives(independent, independent_workspace, q, qd, qdd, settings, di);
+  REQUIRE(sc == si);
+  CHECK_THAT(dc.wrench.spatial(), IsApprox(di.wrench.spatial(), 1e-12, 1e-12));
+  const Eigen::Index mimic_column = *independent.coordinateIndex(mimic_name);
+  const auto jc = analytic(dc);
+  const auto ji = analytic(di);
+  for (const auto& [coupled_j, independent_j] :
+       {std::pair{&jc.dq, &ji.dq}, std::pair{&jc.dqd, &ji.dqd}, std::pair{&jc.dqdd, &ji.dqdd}}) {
+    for (Eigen::Index i = 0; i < coupled.numCoordinates(); ++i) {
+      const std::string& name = coupled.coordinateName(i);
+      Eigen::VectorXd expected = independent_j->col(*independent.coordinateIndex(name));
+      if (name == leader_name) {
+        expected += k * independent_j->col(mimic_column);
+      }
+      if (sc == Status::Ok) {
+        CHECK_THAT(Eigen::VectorXd(coupled_j->col(i)), IsApprox(expected, 1e-12, 1e-12));
+      } else {
+        CHECK_THAT(Eigen::VectorXd(coupled_j->col(i).head<6>()), IsApprox(Eigen::VectorXd(expected.head<6>()), 1e-12, 1e-12));
+      }
+    }
+  }
+}
+
+TEST_CASE("static states: no rate dependence at rest, NaN ZMP without contact", "[dynamics][derivatives]") {
+  kickdyn::test::RandomTreeOptions options;
+  options.links = 9;
+  const auto robot = kickdyn::test::randomTree(13, options);
+  const kickdyn::Model<double> model(robot, "link3");
+  kickdyn::Workspace<double> workspace(model);
+  kickdyn::ZmpDerivatives<double> derivatives(model);
+  const auto motion = kickdyn::test::randomMotion(2, model.numCoordinates());
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.numCoordinates());
+  REQUIRE(kickdyn::computeZmpDerivatives(model, workspace, motion.q, zero, zero, kickdyn::ZmpSettings<double>{},
+                                         derivatives) == Status::Ok);
+  CHECK(derivatives.dwrench_dqd.cwiseAbs().maxCoeff() == 0.0);
+  CHECK(derivatives.dzmp_dqd.cwiseAbs().maxCoeff() == 0.0);
+  kickdyn::ZmpSettings<double> upside_down;
+  upside_down.gravity = Eigen::Vector3d(0, 0, 9.81);
+  CHECK(kickdyn::computeZmpDerivatives(model, workspace, motion.q, zero, zero, upside_down, derivatives) ==
+        Status::NoGroundContact);
+  CHECK(derivatives.dzmp_dq.array().isNaN().all());
+  CHECK(derivatives.zmp.array().isNaN().all());
+  CHECK(derivatives.dwrench_dqdd.allFinite());
+  kickdyn::ZmpDerivatives<double> wrong_size(kickdyn::Model<double>(kickdyn::test::randomTree(1, {}), "link0"));
+  CHECK(kickdyn::computeZmpDerivatives(model, workspace, motion.q, zero, zero, kickdyn::ZmpSettings<double>{},
+                                       wrong_size) == Status::DimensionMismatch);
+}
+
+TEMPLATE_TEST_CASE("float derivatives follow the double derivatives", "[dynamics][derivatives]", float, double) {
+  kickdyn::test::RandomTreeOptions options;
+  options.shape = TreeShape::Humanoid;
+  options.links = 13;
+  const auto robot = kickdyn::test::randomTree(5, options);
+  const kickdyn::Model<double> reference(robot, "link12");
+  const kickdyn::Model<TestType> model(robot, "link12");
+  kickdyn::Workspace<double> reference_workspace(reference);
+  kickdyn::Workspace<TestType> workspace(model);
+  kickdyn::ZmpDerivatives<double> expected(reference);
+  kickdyn::ZmpDerivatives<TestType> actual(model);
+  const kickdyn::test::RandomMotion motion = supportedMotion(reference, 9);
+  REQUIRE(kickdyn::computeZmpDerivatives(reference, reference_workspace, motion.q, motion.qd, motion.qdd,
+                                         kickdyn::ZmpSettings<double>{}, expected) == Status::Ok);
+  const Eigen::Matrix<TestType, Eigen::Dynamic, 1> q = motion.q.template cast<TestType>();
+  const Eigen::Matrix<TestType, Eigen::Dynamic, 1> qd = motion.qd.template cast<TestType>();
+  const Eigen::Matrix<TestType, Eigen::Dynamic, 1> qdd = motion.qdd.template cast<TestType>();
+  REQUIRE(kickdyn::computeZmpDerivatives(model, workspace, q, qd, qdd, kickdyn::ZmpSettings<TestType>{}, actual) ==
+          Status::Ok);
+  const TestType tol = kickdyn::test::epsilons<TestType>(2e4);
+  const auto scale = [](const auto& m) { return std::max(TestType(1), TestType(m.cwiseAbs().maxCoeff())); };
+  CHECK_THAT(actual.dwrench_dq, IsApprox(expected.dwrench_dq.template cast<TestType>().eval(), tol * scale(expected.dwrench_dq)));
+  CHECK_THAT(actual.dwrench_dqd, IsApprox(expected.dwrench_dqd.template cast<TestType>().eval(), tol * scale(expected.dwrench_dqd)));
+  CHECK_THAT(actual.dzmp_dq, IsApprox(expected.dzmp_dq.template cast<TestType>().eval(), tol * scale(expected.dzmp_dq)));
+  CHECK_THAT(actual.dzmp_dqdd, IsApprox(expected.dzmp_dqdd.template cast<TestType>().eval(), tol));
+}
