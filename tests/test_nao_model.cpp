@@ -1,6 +1,9 @@
 // NAO model: the description against the facts' tables, its mirror symmetry, sole frames, feet, IMU and timing.
 #include <catch2/catch.hpp>
 
+#include "kickdyn/kinematics/com.hpp"
+#include "kickdyn/model/model.hpp"
+#include "kickdyn/model/workspace.hpp"
 #include "kickdyn/robots/nao.hpp"
 #include "support/approx.hpp"
 
@@ -380,4 +383,61 @@ TEST_CASE("NAO motion cycle and command delay per version", "[nao]") {
   CHECK(v6.motion_cycle == Approx(0.012));
   CHECK(v6.command_delay_cycles == 3);
   CHECK(v6.commandDelay() == Approx(0.036));
+}
+
+TEMPLATE_TEST_CASE("the NAO works as a left- and a right-support tree with mirror-image COMs", "[nao][model]", float,
+                   double) {
+  using Vector3 = Eigen::Matrix<TestType, 3, 1>;
+  using VectorX = Eigen::Matrix<TestType, Eigen::Dynamic, 1>;
+  const RobotDescription robot = kickdyn::nao::description(Version::V5);
+  const kickdyn::Model<TestType> left(robot, "l_sole");
+  const kickdyn::Model<TestType> right(robot, "r_sole");
+  const kickdyn::Model<TestType> independent(robot, "l_sole", kickdyn::MimicHandling::Independent);
+  CHECK(left.numCoordinates() == 23);  // RHipYawPitch follows LHipYawPitch
+  CHECK(independent.numCoordinates() == 24);
+  CHECK(static_cast<double>(left.totalMass()) == Approx(robot.totalMass()).epsilon(1e-6));
+  CHECK(static_cast<double>(right.totalMass()) == Approx(robot.totalMass()).epsilon(1e-6));
+
+  // A configuration and its mirror image (pitch angles kept, roll/yaw angles negated, see nao.hpp).
+  std::map<std::string, double> angles;
+  std::map<std::string, double> mirrored;
+  double value = 0.2;
+  for (const auto& name : robot.revoluteJointNames()) {
+    if (name[0] != 'L') {
+      continue;
+    }
+    value = -1.11 * value + 0.03;  // angles of both signs up to about 0.7 rad
+    const bool pitch = name.find("Pitch") != std::string::npos;
+    angles[name] = value;
+    angles[rightName(name)] = pitch ? 0.5 * value : -0.5 * value;  // not symmetric itself
+    mirrored[rightName(name)] = pitch ? value : -value;
+    mirrored[name] = 0.5 * value;
+  }
+  angles["RHipYawPitch"] = angles["LHipYawPitch"];
+  mirrored["LHipYawPitch"] = mirrored["RHipYawPitch"] = angles["LHipYawPitch"];
+  angles["HeadPitch"] = mirrored["HeadPitch"] = 0.2;
+  angles["HeadYaw"] = 0.1;
+  mirrored["HeadYaw"] = -0.1;
+  auto coordinates = [](const kickdyn::Model<TestType>& model, const std::map<std::string, double>& values) {
+    VectorX q(model.numCoordinates());
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      q(i) = static_cast<TestType>(values.at(model.coordinateName(i)));
+    }
+    return q;
+  };
+  kickdyn::Workspace<TestType> left_workspace(left);
+  kickdyn::Workspace<TestType> right_workspace(right);
+  Vector3 com_left;
+  Vector3 com_right;
+  REQUIRE(kickdyn::computeCenterOfMass(left, left_workspace, coordinates(left, angles), com_left) ==
+          kickdyn::Status::Ok);
+  REQUIRE(kickdyn::computeCenterOfMass(right, right_workspace, coordinates(right, mirrored), com_right) ==
+          kickdyn::Status::Ok);
+  const TestType tolerance = kickdyn::test::epsilons<TestType>(50);
+  CHECK_THAT(com_right, IsApprox(Vector3(com_left.x(), -com_left.y(), com_left.z()), tolerance));
+
+  // Against the plain torso-rooted composition of this file.
+  const auto poses = linkPoses(robot, angles);
+  const Eigen::Vector3d expected = poses.at("l_sole").inverse() * centreOfMass(robot, angles);
+  CHECK_THAT(com_left, IsApprox(expected.cast<TestType>().eval(), tolerance));
 }
