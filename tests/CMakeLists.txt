@@ -24,7 +24,10 @@ kickdyn_add_test(test_config test_config.cpp)
 kickdyn_add_test(test_eigen_plugin test_eigen_plugin.cpp)
 
 # --- trajectory and kick (foundation issue) ---
+kickdyn_add_test(test_bezier test_bezier.cpp)
 kickdyn_add_test(test_clamped_bspline test_clamped_bspline.cpp)
+kickdyn_add_test(test_centripetal_timing test_centripetal_timing.cpp)
+kickdyn_add_test(test_kick_foot_trajectory test_kick_foot_trajectory.cpp)
 # --- spatial algebra, model, dynamics (balance estimation) ---
 kickdyn_add_test(test_spatial test_spatial.cpp)
 kickdyn_add_test(test_model test_model.cpp)

@@ -27,15 +27,14 @@ struct CentripetalTimingParameters {
 /// (v ≤ 0), DurationTooShort (Δ2 + Δ4 ≥ T: nothing left for the free segments), KnotsNotIncreasing
 /// (two consecutive reference points coincide). `knots` is written only on success.
 /// (Wenk & Röfer 2014, Sect. 2, Δ rules, corrected: Δ4 capped)
-template <typename Scalar, typename PointsDerived, typename KnotsDerived>
+template <typename Scalar, typename PointsDerived>
 Status centripetalKickTiming(const Eigen::MatrixBase<PointsDerived>& points, Scalar duration, Scalar speed,
                              const CentripetalTimingParameters<Scalar>& parameters,
-                             const Eigen::MatrixBase<KnotsDerived>& knots_out) noexcept {
+                             Eigen::Matrix<Scalar, 6, 1>& knots) noexcept {
   using std::sqrt;
   static_assert(PointsDerived::ColsAtCompileTime == 6 || PointsDerived::ColsAtCompileTime == Eigen::Dynamic,
                 "the kick has six reference points");
-  auto& knots = const_cast<Eigen::MatrixBase<KnotsDerived>&>(knots_out);
-  if (points.cols() != 6 || knots.size() != 6) {
+  if (points.cols() != 6) {
     return Status::DimensionMismatch;
   }
   if (!isFinite(duration) || !isFinite(speed) || !points.allFinite() || !isFinite(parameters.contact_length) ||

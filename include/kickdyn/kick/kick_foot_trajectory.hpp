@@ -1,0 +1,341 @@
+/// @file kick_foot_trajectory.hpp
+/// The online kick-foot trajectory (Wenk & Röfer 2014, Sect. 2): contact point, reference points, knot times,
+/// de Boor points and the largest foot speed that keeps the whole curve within the kick leg's reach.
+///
+/// Frame: the support-foot sole frame (x forward, y left, z up), SI units; the curve is the path of the kick-foot
+/// sole origin, the foot's orientation stays that of the support foot. Contact point and contour are in the
+/// kick-foot sole frame. build() and evaluate() are noexcept and allocate nothing; a refused request leaves a
+/// named Status and a message, never a NaN curve (the previous curve is kept).
+#pragma once
+
+#include "kickdyn/config.hpp"
+#include "kickdyn/kick/kick_geometry.hpp"
+#include "kickdyn/kick/kick_request.hpp"
+#include "kickdyn/status.hpp"
+#include "kickdyn/trajectory/bezier.hpp"
+#include "kickdyn/trajectory/centripetal_timing.hpp"
+#include "kickdyn/trajectory/clamped_bspline.hpp"
+#include "kickdyn/trajectory/spline_reach.hpp"
+
+#include <algorithm>
+
+namespace kickdyn {
+
+/// A built kick-foot trajectory and everything it was built from. Default-constructed it is refused
+/// (Status::InvalidInput) and evaluates to the origin at rest.
+template <typename Scalar>
+class KickFootTrajectory {
+ public:
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Spline = ClampedCubicBSpline<Scalar, 3, 6>;
+  using ReferencePoints = Eigen::Matrix<Scalar, 3, 6>;
+  using Knots = Eigen::Matrix<Scalar, 6, 1>;
+
+  /// Builds the trajectory for `request` with `geometry` (the right-foot description, mirrored for a left kick).
+  /// On success status() is Ok and speed() ≤ request.speed is the largest speed found feasible.
+  Status build(const KickGeometry<Scalar>& geometry, const KickRequest<Scalar>& request) noexcept;
+
+  Status status() const noexcept { return status_; }
+  /// Why the request was refused (a static string; "ok" on success).
+  const char* message() const noexcept { return message_; }
+
+  /// Position, velocity, acceleration of the kick-foot origin at time t ∈ [0, T] (clamped outside).
+  void evaluate(Scalar t, Vector3& position, Vector3& velocity, Vector3& acceleration) const noexcept {
+    spline_.evaluate(t, position, velocity, acceleration);
+  }
+
+  const Spline& spline() const noexcept { return spline_; }
+  Scalar requestedSpeed() const noexcept { return requested_speed_; }
+  Scalar speed() const noexcept { return speed_; }
+  Scalar duration() const noexcept { return duration_; }
+  KickFoot kickFoot() const noexcept { return kick_foot_; }
+  const Vector2& ball() const noexcept { return ball_; }
+  /// Unit kick direction d.
+  const Vector2& direction() const noexcept { return direction_; }
+  Scalar contactParameter() const noexcept { return contact_parameter_; }
+  /// C_foot(t_bc) in the kick-foot frame.
+  const Vector2& contactPoint() const noexcept { return contact_point_; }
+  /// Ball reference point b = p_ball − C_foot(t_bc).
+  const Vector2& ballReference() const noexcept { return ball_reference_; }
+  const CubicBezier<Scalar, 2>& footContour() const noexcept { return foot_contour_; }
+  const Vector3& kickHip() const noexcept { return kick_hip_; }
+  Scalar maxReach() const noexcept { return max_reach_; }
+  const ReferencePoints& referencePoints() const noexcept { return reference_points_; }
+  const Knots& knots() const noexcept { return spline_.times(); }
+  /// Farthest point of the built curve from the kick hip.
+  const FarthestPoint<Scalar>& farthestPoint() const noexcept { return farthest_; }
+  /// True when the requested speed was infeasible and speed() < requestedSpeed().
+  bool speedReduced() const noexcept { return speed_reduced_; }
+  /// The curve at the requested speed (unreachable in parts when speedReduced()); equals spline() otherwise.
+  const Spline& requestedSpeedSpline() const noexcept { return requested_spline_; }
+
+ private:
+  Status refuse(Status status, const char* message) noexcept {
+    status_ = status;
+    message_ = message;
+    return status;
+  }
+
+  /// Knots and spline for speed v; excess = max ‖B − hip‖² − d_max² (≤ 0: reachable).
+  Status curveAtSpeed(Scalar v, Spline& spline, FarthestPoint<Scalar>& farthest, Scalar& excess) const noexcept {
+    Knots knots = Knots::Zero();
+    const Status timing = centripetalKickTiming(reference_points_, duration_, v, timing_, knots);
+    if (timing != Status::Ok) {
+      return timing;
+    }
+    const Status interpolation = spline.interpolate(knots, reference_points_);
+    if (interpolation != Status::Ok) {
+      return interpolation;
+    }
+    farthest = kickdyn::farthestPoint(spline, kick_hip_);
+    excess = farthest.squared_distance - max_reach_ * max_reach_;
+    return Status::Ok;
+  }
+
+  Status searchSpeed(Scalar requested) noexcept;
+
+  Status status_ = Status::InvalidInput;
+  const char* message_ = "not built";
+  Spline spline_;
+  Spline requested_spline_;
+  FarthestPoint<Scalar> farthest_;
+  CentripetalTimingParameters<Scalar> timing_;
+  Scalar requested_speed_ = Scalar(0);
+  Scalar speed_ = Scalar(0);
+  Scalar duration_ = Scalar(0);
+  KickFoot kick_foot_ = KickFoot::Right;
+  Vector2 ball_ = Vector2::Zero();
+  Vector2 direction_ = Vector2::UnitX();
+  Scalar contact_parameter_ = Scalar(0);
+  Vector2 contact_point_ = Vector2::Zero();
+  Vector2 ball_reference_ = Vector2::Zero();
+  CubicBezier<Scalar, 2> foot_contour_;
+  Vector3 kick_hip_ = Vector3::Zero();
+  Scalar max_reach_ = Scalar(0);
+  ReferencePoints reference_points_ = ReferencePoints::Zero();
+  bool speed_reduced_ = false;
+};
+
+template <typename Scalar>
+Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geometry,
+                                         const KickRequest<Scalar>& request) noexcept {
+  using std::sqrt;
+  if (!request.ball.allFinite() || !request.direction.allFinite() || !isFinite(request.duration) ||
+      !isFinite(request.speed)) {
+    return refuse(Status::InvalidInput, "ball, direction, duration and speed must be finite");
+  }
+  if (!(request.duration > Scalar(0))) {
+    return refuse(Status::NonPositiveDuration, "duration must be positive");
+  }
+  if (!(request.speed > Scalar(0))) {
+    return refuse(Status::NonPositiveSpeed, "speed must be positive");
+  }
+  const Scalar direction_norm = request.direction.norm();
+  if (!(direction_norm > sqrt(std::numeric_limits<Scalar>::min())) || !isFinite(direction_norm)) {
+    return refuse(Status::ZeroDirection, "kick direction has (near) zero length");
+  }
+  const Vector2 d = request.direction / direction_norm;
+  const KickGeometry<Scalar> geometry = right_geometry.forFoot(request.kick_foot);
+  const Scalar inward = KickGeometry<Scalar>::inwardSign(request.kick_foot);
+
+  // Contact point on the contour and ball reference point: b + C_foot(t_bc) = p_ball (Wenk & Röfer 2014, eq. (3)).
+  Scalar contact_parameter(0);
+  if (foremostContactParameter(geometry.foot_contour, d, contact_parameter) != Status::Ok) {
+    return refuse(Status::NoContactPoint, "no point of the front contour faces the kick direction");
+  }
+  const Vector2 contact_point = geometry.foot_contour.position(contact_parameter);
+  const Vector2 b = request.ball - contact_point;
+
+  // s1, s2: the kick line b + λd meets the circle of radius r around the support hip (Wenk & Röfer 2014, Fig. 1b).
+  const Vector2 hip_xy = geometry.support_hip.template head<2>();
+  const Vector2 w = b - hip_xy;
+  const Scalar half_b = w.dot(d);
+  const Scalar discriminant = half_b * half_b - (w.squaredNorm() - geometry.strike_radius * geometry.strike_radius);
+  if (!(discriminant > Scalar(0))) {
+    return refuse(Status::BallOutOfReach, "the kick line misses the strike circle around the support hip");
+  }
+  const Scalar root = sqrt(discriminant);
+  Scalar behind = -half_b - root;  // λ of s1
+  Scalar ahead = -half_b + root;   // λ of s2
+  // Both also stay reach_margin inside the kick leg's reach: the reach sphere cut by the strike plane is a disc.
+  const Scalar h = geometry.strike_plane_height;
+  const Scalar vertical = geometry.kick_hip.z() - h;
+  const Scalar inner_reach = geometry.max_reach - geometry.reach_margin;
+  const Scalar disc_squared = inner_reach * inner_reach - vertical * vertical;
+  const Vector2 w_kick = b - geometry.kick_hip.template head<2>();
+  const Scalar half_b_kick = w_kick.dot(d);
+  const Scalar discriminant_kick = half_b_kick * half_b_kick - (w_kick.squaredNorm() - disc_squared);
+  if (!(disc_squared > Scalar(0)) || !(discriminant_kick > Scalar(0))) {
+    return refuse(Status::BallOutOfReach, "the kick line lies outside the kick leg's reach in the strike plane");
+  }
+  const Scalar root_kick = sqrt(discriminant_kick);
+  behind = std::max(behind, -half_b_kick - root_kick);
+  ahead = std::min(ahead, -half_b_kick + root_kick);
+  if (!(behind <= -geometry.lambda1 - geometry.min_segment_length)) {
+    return refuse(Status::BallOutOfReach, "ball too far out: no room to strike out within reach");
+  }
+  // Pull s2 back towards b until the foot keeps the margin to the support leg (lateral coordinate towards it).
+  const Scalar lateral_limit = inward * hip_xy.y() - geometry.support_leg_margin;
+  const Scalar lateral_b = inward * b.y();
+  const Scalar lateral_d = inward * d.y();
+  if (lateral_b + lateral_d * geometry.lambda2 > lateral_limit ||
+      lateral_b - lateral_d * geometry.lambda1 > lateral_limit) {
+    return refuse(Status::DirectionIntoSupportLeg,
+                  "the ball segment would cross the safety margin to the support leg");
+  }
+  bool pulled_back = false;
+  if (lateral_d > Scalar(0) && lateral_b + lateral_d * ahead > lateral_limit) {
+    ahead = (lateral_limit - lateral_b) / lateral_d;
+    pulled_back = true;
+  }
+  if (!(ahead >= geometry.lambda2 + geometry.min_segment_length)) {
+    if (pulled_back) {
+      return refuse(Status::DirectionIntoSupportLeg,
+                    "the kick direction leaves no room to swing out before the support leg");
+    }
+    return refuse(Status::BallOutOfReach, "ball too far forward: no room to swing out within reach");
+  }
+
+  // r0 = start, r1 = s1, r2 = b − λ1 d, r3 = b + λ2 d, r4 = s2, r5 = end (ERRATA, "six reference points").
+  ReferencePoints points;
+  const Scalar offsets[4] = {behind, -geometry.lambda1, geometry.lambda2, ahead};
+  points.col(0) = geometry.start;
+  for (int i = 0; i < 4; ++i) {
+    const Vector2 xy = b + offsets[i] * d;
+    points.col(i + 1) = Vector3(xy.x(), xy.y(), h);
+  }
+  points.col(5) = geometry.end;
+  const Scalar reach_squared = geometry.max_reach * geometry.max_reach;
+  for (int i = 1; i < 5; ++i) {
+    if ((points.col(i) - geometry.kick_hip).squaredNorm() > reach_squared) {
+      return refuse(Status::BallOutOfReach, i == 2 || i == 3
+                                                ? "the ball segment lies beyond the kick leg's reach"
+                                                : "strike-out or swing point beyond the kick leg's reach");
+    }
+  }
+
+  reference_points_ = points;
+  kick_hip_ = geometry.kick_hip;
+  max_reach_ = geometry.max_reach;
+  timing_ = geometry.timing();
+  duration_ = request.duration;
+  requested_speed_ = request.speed;
+  const Status speed_status = searchSpeed(request.speed);
+  if (speed_status != Status::Ok) {
+    return speed_status;
+  }
+  kick_foot_ = request.kick_foot;
+  ball_ = request.ball;
+  direction_ = d;
+  contact_parameter_ = contact_parameter;
+  contact_point_ = contact_point;
+  ball_reference_ = b;
+  foot_contour_ = geometry.foot_contour;
+  status_ = Status::Ok;
+  message_ = "ok";
+  return Status::Ok;
+}
+
+/// The largest v′ ≤ v whose whole curve is within reach (Wenk & Röfer 2014, eq. (7), corrected): reachability is
+/// checked exactly (farthestPoint); if v fails, v is lowered geometrically towards the timing limit until a
+/// reachable speed is found, and the boundary between that speed and the last unreachable one is located by the
+/// Illinois variant of regula falsi on excess(v) = max‖B − hip‖² − d_max², recomputing the maximum every time,
+/// down to a few ulps of v. The answer is always a speed whose curve was checked reachable.
+template <typename Scalar>
+Status KickFootTrajectory<Scalar>::searchSpeed(Scalar requested) noexcept {
+  using std::abs;
+  Spline candidate;
+  FarthestPoint<Scalar> farthest;
+  Scalar excess_high(0);
+  const Status first = curveAtSpeed(requested, candidate, farthest, excess_high);
+  if (first == Status::DurationTooShort) {
+    return refuse(first, "duration too short for the ball and return segments at this speed");
+  }
+  if (first != Status::Ok) {
+    return refuse(first, "reference points too close together");
+  }
+  requested_spline_ = candidate;
+  if (!(excess_high > Scalar(0))) {
+    spline_ = candidate;
+    farthest_ = farthest;
+    speed_ = requested;
+    speed_reduced_ = false;
+    return Status::Ok;
+  }
+
+  const Scalar return_length = (reference_points_.col(5) - reference_points_.col(4)).norm();
+  const Scalar v_min = minimumTimingSpeed(duration_, return_length, timing_);
+  Scalar v_high = requested;
+  Scalar v_low(0);
+  Scalar excess_low(0);
+  Spline low_spline;
+  FarthestPoint<Scalar> low_farthest;
+  bool found = false;
+  Scalar gap = requested - v_min;
+  for (int step = 0; step < 48 && !found; ++step) {
+    gap *= Scalar(0.75);
+    const Scalar v = v_min + gap;
+    Scalar excess(0);
+    if (!(v < v_high) || curveAtSpeed(v, candidate, farthest, excess) != Status::Ok) {
+      continue;
+    }
+    if (excess > Scalar(0)) {
+      v_high = v;
+      excess_high = excess;
+    } else {
+      v_low = v;
+      excess_low = excess;
+      low_spline = candidate;
+      low_farthest = farthest;
+      found = true;
+    }
+  }
+  if (!found) {
+    return refuse(Status::NoFeasibleSpeed, "no foot speed keeps the whole trajectory within the kick leg's reach");
+  }
+
+  // Illinois: regula falsi that halves the stale end's value when the same end is kept twice.
+  int kept_side = 0;
+  const Scalar tolerance = Scalar(4) * Eigen::NumTraits<Scalar>::epsilon();
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    if (v_high - v_low <= tolerance * v_high || excess_low == Scalar(0)) {
+      break;
+    }
+    Scalar v = v_high - excess_high * (v_high - v_low) / (excess_high - excess_low);
+    if (!(v > v_low && v < v_high)) {
+      v = Scalar(0.5) * (v_low + v_high);
+      if (!(v > v_low && v < v_high)) {
+        break;
+      }
+    }
+    Scalar excess(0);
+    if (curveAtSpeed(v, candidate, farthest, excess) != Status::Ok) {
+      break;  // cannot happen above v_min; keep the checked v_low
+    }
+    if (excess > Scalar(0)) {
+      v_high = v;
+      excess_high = excess;
+      if (kept_side == -1) {
+        excess_low *= Scalar(0.5);
+      }
+      kept_side = -1;
+    } else {
+      v_low = v;
+      excess_low = excess;
+      low_spline = candidate;
+      low_farthest = farthest;
+      if (kept_side == 1) {
+        excess_high *= Scalar(0.5);
+      }
+      kept_side = 1;
+    }
+  }
+  spline_ = low_spline;
+  farthest_ = low_farthest;
+  speed_ = v_low;
+  speed_reduced_ = true;
+  return Status::Ok;
+}
+
+}  // namespace kickdyn

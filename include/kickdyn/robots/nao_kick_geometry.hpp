@@ -1,0 +1,76 @@
+/// @file nao_kick_geometry.hpp
+/// Default kick geometry of the NAO H25 (V4/V5/V6 leg dimensions are identical) for a right-foot kick in a typical
+/// one-leg kick stance; the left foot is its mirror (KickGeometry::mirrored()).
+///
+/// Frame: the support (left) foot's sole frame, x forward, y left, z up, SI units. Sources (see docs/trajectory.md):
+/// - Aldebaran "H25 – Links": HipOffsetY 50 mm (hips 100 mm apart), ThighLength 100 mm, TibiaLength 102.9 mm,
+///   FootHeight 45.19 mm (ankle to sole); B-Human robotDimensions.cfg uses the same numbers.
+/// - SPL rules (current ball since 2016): ball diameter 100 mm.
+/// - B-Human code release 2013, Config/footFrontContour.cfg: 11 measured points of the right foot's front edge,
+///   approximated by one cubic Bezier with vertical (here: x-parallel) end tangents and the inner control points
+///   by least squares. The fit below is kickdyn's own (tests/test_nao_kick_geometry.cpp recomputes it).
+/// Numbers marked [D] are kickdyn's choices derived from those, not measured.
+#pragma once
+
+#include "kickdyn/config.hpp"
+#include "kickdyn/kick/kick_geometry.hpp"
+
+namespace kickdyn {
+namespace nao {
+
+/// The right foot's front contour in its sole frame [m]. Ends = first and last measured point; inner control
+/// points share the ends' y (tangents parallel to x at both ends); their x by linear least squares at the
+/// parameters where the Bezier's y (which depends on t only) equals each measured y. Residual in x:
+/// RMS 1.185 mm, max 1.861 mm; orthogonal distance of the points to the curve: RMS 0.842 mm, max 1.692 mm.
+template <typename Scalar>
+CubicBezier<Scalar, 2> rightFootFrontContour() {
+  Eigen::Matrix<Scalar, 2, 4> points;
+  points << Scalar(0.064716), Scalar(0.13065574005936492), Scalar(0.11047238354017691), Scalar(0.053394),  //
+      Scalar(0.038435), Scalar(0.038435), Scalar(-0.048199), Scalar(-0.048199);
+  return CubicBezier<Scalar, 2>(points);
+}
+
+/// Thigh + tibia [m] (Aldebaran H25 links).
+inline constexpr double kLegLength = 0.100 + 0.1029;
+/// Ankle to sole [m] (Aldebaran H25 links, V3.3+).
+inline constexpr double kFootHeight = 0.04519;
+/// Lateral distance of the hip joints [m] (2 × HipOffsetY).
+inline constexpr double kHipDistance = 0.100;
+/// SPL ball diameter [m] (since 2016).
+inline constexpr double kBallDiameter = 0.100;
+
+/// NAO kick geometry for the right foot kicking, the left leg supporting.
+template <typename Scalar>
+KickGeometry<Scalar> kickGeometry() {
+  using Vector3 = typename KickGeometry<Scalar>::Vector3;
+  // [D] Kick stance: hips 0.20 m above the sole (support knee bent; 0.248 m when stretched), the support hip
+  // above the support sole origin, the kick hip kHipDistance to the right of it; both feet flat, parallel.
+  const Scalar hip_height = Scalar(0.20);
+  KickGeometry<Scalar> geometry;
+  geometry.support_hip = Vector3(Scalar(0), Scalar(0), hip_height);
+  geometry.kick_hip = Vector3(Scalar(0), static_cast<Scalar>(-kHipDistance), hip_height);
+  // [D] Sole origin within 0.24 m of the hip: the stretched leg reaches kLegLength + kFootHeight = 0.248 m.
+  geometry.max_reach = Scalar(0.24);
+  // [D] s1 and s2 stay 1 cm inside that reach (0.23 m): in the strike plane 2 cm up, within 0.135 m of the kick hip.
+  geometry.reach_margin = Scalar(0.01);
+  // [D] r: s1, s2 at most 0.16 m from the support hip (the reach disc above is usually the tighter bound).
+  geometry.strike_radius = Scalar(0.16);
+  // [D] Foot lifted 2 cm while striking: its front edge (up to ~45 mm) then meets the ball (radius 50 mm) below
+  // its equator without scraping the ground.
+  geometry.strike_plane_height = Scalar(0.02);
+  // [D] The kick-foot origin stays 6 cm lateral of the support hip: its inner sole edge (38.8 mm) keeps ~2 cm
+  // from the support leg's vertical line.
+  geometry.support_leg_margin = Scalar(0.06);
+  // λ1 + λ2 = 0.11 m, a little more than one ball diameter (Wenk & Röfer 2014, Sect. 2); λ1 = ball radius + 1 cm of
+  // approach.
+  geometry.lambda1 = Scalar(0.06);
+  geometry.lambda2 = Scalar(0.05);
+  geometry.start = Vector3(Scalar(0), static_cast<Scalar>(-kHipDistance), Scalar(0));
+  geometry.end = geometry.start;
+  geometry.foot_contour = rightFootFrontContour<Scalar>();
+  geometry.return_cap_fraction = Scalar(1) / Scalar(3);
+  return geometry;
+}
+
+}  // namespace nao
+}  // namespace kickdyn

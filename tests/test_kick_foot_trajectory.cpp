@@ -1,0 +1,276 @@
+// The kick-foot trajectory against independent truth: the construction's geometric relations, dense sampling
+// of the reach (with golden-section refinement, no use of the library's exact maximum), the speed search's
+// optimality, left/right mirror symmetry, float against double, and every refused input.
+#include "kickdyn/kick/kick_foot_trajectory.hpp"
+#include "kickdyn/robots/nao_kick_geometry.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "support/approx.hpp"
+
+#include <random>
+
+using kickdyn::KickFoot;
+using kickdyn::KickFootTrajectory;
+using kickdyn::KickGeometry;
+using kickdyn::KickRequest;
+using kickdyn::Status;
+using kickdyn::test::IsApprox;
+
+namespace {
+
+// max over t of ‖B(t) − c‖² by 20000 samples, then golden-section search around the best one.
+template <typename Spline, typename Centre>
+double sampledMaxSquaredDistance(const Spline& spline, const Centre& centre) {
+  auto f = [&](double t) {
+    return (spline.position(static_cast<typename Spline::Point::Scalar>(t)).template cast<double>() -
+            centre.template cast<double>())
+        .squaredNorm();
+  };
+  const double t0 = static_cast<double>(spline.startTime());
+  const double t1 = static_cast<double>(spline.endTime());
+  const int n = 20000;
+  int best = 0;
+  double best_value = f(t0);
+  for (int k = 1; k <= n; ++k) {
+    const double value = f(t0 + (t1 - t0) * k / n);
+    if (value > best_value) {
+      best_value = value;
+      best = k;
+    }
+  }
+  double a = t0 + (t1 - t0) * std::max(best - 1, 0) / n;
+  double b = t0 + (t1 - t0) * std::min(best + 1, n) / n;
+  const double ratio = (std::sqrt(5.0) - 1) / 2;
+  for (int it = 0; it < 200; ++it) {
+    const double x1 = b - ratio * (b - a);
+    const double x2 = a + ratio * (b - a);
+    (f(x1) < f(x2) ? a : b) = f(x1) < f(x2) ? x1 : x2;
+  }
+  return std::max(best_value, f(0.5 * (a + b)));
+}
+
+// The curve for speed v built from the (separately tested) parts, independent of the speed search.
+template <typename Scalar>
+kickdyn::ClampedCubicBSpline<Scalar, 3, 6> curveAt(const KickFootTrajectory<Scalar>& trajectory,
+                                                   const KickGeometry<Scalar>& geometry, Scalar v) {
+  Eigen::Matrix<Scalar, 6, 1> knots;
+  REQUIRE(kickdyn::centripetalKickTiming(trajectory.referencePoints(), trajectory.duration(), v, geometry.timing(),
+                                         knots) == Status::Ok);
+  kickdyn::ClampedCubicBSpline<Scalar, 3, 6> spline;
+  REQUIRE(spline.interpolate(knots, trajectory.referencePoints()) == Status::Ok);
+  return spline;
+}
+
+template <typename Scalar>
+KickRequest<Scalar> request(double x, double y, double degrees, double duration, double speed,
+                            KickFoot foot = KickFoot::Right) {
+  KickRequest<Scalar> r;
+  r.ball = Eigen::Vector2d(x, y).cast<Scalar>();
+  r.direction = KickRequest<Scalar>::directionFromDegrees(static_cast<Scalar>(degrees));
+  r.duration = static_cast<Scalar>(duration);
+  r.speed = static_cast<Scalar>(speed);
+  r.kick_foot = foot;
+  return r;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("kick construction: contact, reference points, knots", "[kick]", float, double) {
+  using Scalar = TestType;
+  const auto geometry = kickdyn::nao::kickGeometry<Scalar>();
+  const double tol = std::is_same<Scalar, float>::value ? 1e-5 : 1e-13;
+  for (const auto& [x, y, degrees] : {std::tuple{0.15, -0.12, -20.0}, std::tuple{0.15, -0.1, -10.0},
+                                      std::tuple{0.15, -0.1, 0.0}, std::tuple{0.15, -0.1, 20.0},
+                                      std::tuple{0.15, -0.08, 45.0}}) {
+    KickFootTrajectory<Scalar> trajectory;
+    REQUIRE(trajectory.build(geometry, request<Scalar>(x, y, degrees, 0.9, 1.0)) == Status::Ok);
+    const Eigen::Vector2d d = trajectory.direction().template cast<double>();
+    const Eigen::Matrix<double, 3, 6> r = trajectory.referencePoints().template cast<double>();
+    const Eigen::Vector2d b = trajectory.ballReference().template cast<double>();
+    // b + C_foot(t_bc) = p_ball, and the contour's tangent there is orthogonal to d (eq. (3)).
+    CHECK_THAT((b + trajectory.contactPoint().template cast<double>()).eval(),
+               IsApprox(Eigen::Vector2d(x, y), tol));
+    const Eigen::Vector2d tangent =
+        trajectory.footContour().velocity(trajectory.contactParameter()).template cast<double>();
+    CHECK(std::abs(tangent.normalized().dot(d)) < (std::is_same<Scalar, float>::value ? 1e-4 : 1e-12));
+    CHECK_THAT(r.col(0), IsApprox(geometry.start.template cast<double>().eval(), tol));
+    CHECK_THAT(r.col(5), IsApprox(geometry.end.template cast<double>().eval(), tol));
+    CHECK_THAT(r.col(2).head<2>().eval(), IsApprox((b - 0.06 * d).eval(), tol));
+    CHECK_THAT(r.col(3).head<2>().eval(), IsApprox((b + 0.05 * d).eval(), tol));
+    const Eigen::Vector2d hip = geometry.support_hip.template head<2>().template cast<double>();
+    const Eigen::Vector3d kick_hip = geometry.kick_hip.template cast<double>();
+    // s1 on the strike circle or on the inner reach boundary, whichever is nearer to b; s2 likewise, or pulled
+    // back to the support-leg margin; never outside either.
+    const double lateral_limit = hip.y() - 0.06;
+    for (int i : {1, 4}) {
+      const double circle = (r.col(i).head<2>() - hip).norm();
+      const double reach = (r.col(i) - kick_hip).norm();
+      CHECK(circle <= 0.16 + tol);
+      CHECK(reach <= 0.23 + tol);
+      const bool on_boundary = std::abs(circle - 0.16) < tol || std::abs(reach - 0.23) < tol ||
+                               (i == 4 && std::abs(r(1, 4) - lateral_limit) < tol);
+      CHECK(on_boundary);
+    }
+    CHECK(r(1, 4) <= lateral_limit + tol);
+    for (int i = 1; i < 5; ++i) {
+      CHECK(r(2, i) == Approx(0.02).margin(tol));
+      const Eigen::Vector2d along = r.col(i).head<2>() - b;
+      CHECK(std::abs(along.x() * d.y() - along.y() * d.x()) < tol);  // on the kick line
+    }
+    const auto knots = trajectory.knots();
+    CHECK(knots(0) == Scalar(0));
+    CHECK(knots(5) == Scalar(0.9));
+    CHECK(static_cast<double>(knots(3) - knots(2)) ==
+          Approx(0.11 / static_cast<double>(trajectory.speed())).margin(tol * 10));
+    for (int i = 0; i < 6; ++i) {
+      CHECK_THAT(trajectory.spline().position(knots(i)).template cast<double>().eval(),
+                 IsApprox(r.col(i).eval(), tol * 10));
+    }
+  }
+}
+
+TEMPLATE_TEST_CASE("speed search: reachable after reduction, and v' is the largest", "[kick]", float, double) {
+  using Scalar = TestType;
+  const auto geometry = kickdyn::nao::kickGeometry<Scalar>();
+  const bool single = std::is_same<Scalar, float>::value;
+  const double epsilon = single ? 1e-3 : 1e-7;
+  int reduced = 0;
+  for (const auto& [x, y, degrees, speed] : {std::tuple{0.15, -0.12, -20.0, 2.0}, std::tuple{0.15, -0.1, 0.0, 3.0},
+                                             std::tuple{0.15, -0.08, 45.0, 3.0}, std::tuple{0.15, -0.1, 0.0, 1.0}}) {
+    KickFootTrajectory<Scalar> trajectory;
+    REQUIRE(trajectory.build(geometry, request<Scalar>(x, y, degrees, 0.9, speed)) == Status::Ok);
+    const double reach2 = std::pow(static_cast<double>(geometry.max_reach), 2);
+    const double v = static_cast<double>(trajectory.speed());
+    CHECK(v <= speed);
+    // Dense check of the delivered curve.
+    const double max_now = sampledMaxSquaredDistance(trajectory.spline(), trajectory.kickHip());
+    CHECK(max_now <= reach2 * (1 + (single ? 1e-5 : 1e-12)));
+    CHECK(static_cast<double>(trajectory.farthestPoint().squared_distance) ==
+          Approx(max_now).epsilon(single ? 1e-5 : 1e-12));
+    // The delivered curve is the one the parts give at v'.
+    const auto rebuilt = curveAt(trajectory, geometry, trajectory.speed());
+    CHECK(rebuilt.controlPoints() == trajectory.spline().controlPoints());
+    if (trajectory.speedReduced()) {
+      ++reduced;
+      CHECK(v < speed);
+      CHECK(sampledMaxSquaredDistance(trajectory.requestedSpeedSpline(), trajectory.kickHip()) > reach2);
+      // A little faster is already out of reach.
+      const auto faster = curveAt(trajectory, geometry, static_cast<Scalar>(v * (1 + epsilon)));
+      CHECK(sampledMaxSquaredDistance(faster, trajectory.kickHip()) > reach2);
+    } else {
+      CHECK(v == speed);
+    }
+  }
+  CHECK(reduced == 3);
+}
+
+TEST_CASE("exact farthest point equals dense sampling on random splines", "[kick]") {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::Matrix<double, 6, 1> times;
+    Eigen::Matrix<double, 3, 6> points;
+    double t = 0;
+    for (int i = 0; i < 6; ++i) {
+      times(i) = t;
+      t += 0.05 + 0.5 * (1 + unit(random));
+      points.col(i) = Eigen::Vector3d(unit(random), unit(random), unit(random));
+    }
+    kickdyn::ClampedCubicBSpline<double, 3, 6> spline;
+    REQUIRE(spline.interpolate(times, points) == Status::Ok);
+    const Eigen::Vector3d centre(0.3 * unit(random), 0.3 * unit(random), 0.3 * unit(random));
+    const auto farthest = kickdyn::farthestPoint(spline, centre);
+    CHECK(farthest.squared_distance == Approx(sampledMaxSquaredDistance(spline, centre)).epsilon(1e-12));
+    CHECK(farthest.squared_distance == Approx((spline.position(farthest.time) - centre).squaredNorm()).epsilon(1e-12));
+  }
+}
+
+TEMPLATE_TEST_CASE("left kick is the mirror image of the right kick", "[kick]", float, double) {
+  using Scalar = TestType;
+  const auto geometry = kickdyn::nao::kickGeometry<Scalar>();
+  for (const auto& [x, y, degrees, speed] : {std::tuple{0.15, -0.1, 0.0, 3.0}, std::tuple{0.15, -0.08, 30.0, 1.0},
+                                             std::tuple{0.15, -0.12, -20.0, 2.0}}) {
+    KickFootTrajectory<Scalar> right;
+    KickFootTrajectory<Scalar> left;
+    REQUIRE(right.build(geometry, request<Scalar>(x, y, degrees, 0.9, speed, KickFoot::Right)) == Status::Ok);
+    REQUIRE(left.build(geometry, request<Scalar>(x, -y, -degrees, 0.9, speed, KickFoot::Left)) == Status::Ok);
+    const Eigen::Matrix<Scalar, 3, 1> flip(Scalar(1), Scalar(-1), Scalar(1));
+    const Scalar tol = kickdyn::test::epsilons<Scalar>(256);
+    CHECK(left.speed() == Approx(right.speed()).epsilon(tol * 100));
+    CHECK(left.contactParameter() == Approx(right.contactParameter()).margin(tol * 10));
+    CHECK_THAT(left.referencePoints(), IsApprox((flip.asDiagonal() * right.referencePoints()).eval(), tol));
+    CHECK_THAT(left.kickHip(), IsApprox(right.kickHip().cwiseProduct(flip).eval(), tol));
+    for (int k = 0; k <= 50; ++k) {
+      const Scalar t = right.duration() * static_cast<Scalar>(k) / Scalar(50);
+      CHECK_THAT(left.spline().position(t), IsApprox(right.spline().position(t).cwiseProduct(flip).eval(), tol * 10));
+    }
+  }
+}
+
+TEST_CASE("float build follows the double build", "[kick]") {
+  const auto geometry = kickdyn::nao::kickGeometry<double>();
+  for (const auto& [y, degrees, speed] : {std::tuple{-0.1, 0.0, 1.0}, std::tuple{-0.1, 0.0, 3.0},
+                                          std::tuple{-0.08, 30.0, 1.3}, std::tuple{-0.12, -20.0, 2.0}}) {
+    KickFootTrajectory<double> reference;
+    KickFootTrajectory<float> single;
+    REQUIRE(reference.build(geometry, request<double>(0.15, y, degrees, 0.9, speed)) == Status::Ok);
+    REQUIRE(single.build(geometry.cast<float>(), request<float>(0.15, y, degrees, 0.9, speed)) == Status::Ok);
+    CHECK(static_cast<double>(single.speed()) == Approx(reference.speed()).epsilon(1e-4));
+    for (double t = 0; t <= 0.9; t += 0.01) {
+      CHECK_THAT(single.spline().position(static_cast<float>(t)).cast<double>().eval(),
+                 IsApprox(reference.spline().position(t), 1e-5));
+    }
+  }
+}
+
+TEMPLATE_TEST_CASE("every bad request gets its named status, never a NaN curve", "[kick]", float, double) {
+  using Scalar = TestType;
+  const auto geometry = kickdyn::nao::kickGeometry<Scalar>();
+  KickFootTrajectory<Scalar> trajectory;
+  REQUIRE(trajectory.build(geometry, request<Scalar>(0.15, -0.1, 0, 0.9, 1.0)) == Status::Ok);
+  const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+  const Scalar inf = std::numeric_limits<Scalar>::infinity();
+  auto expect = [&](const KickRequest<Scalar>& r, Status status) {
+    CHECK(trajectory.build(geometry, r) == status);
+    CHECK(trajectory.status() == status);
+    CHECK(std::string(trajectory.message()).size() > 3);
+    for (int k = 0; k <= 20; ++k) {
+      CHECK(trajectory.spline().position(Scalar(0.045) * static_cast<Scalar>(k)).allFinite());
+    }
+  };
+  auto r = request<Scalar>(0.15, -0.1, 0, 0.9, 1.0);
+  r.ball.x() = nan;
+  expect(r, Status::InvalidInput);
+  r = request<Scalar>(0.15, -0.1, 0, 0.9, 1.0);
+  r.direction.y() = inf;
+  expect(r, Status::InvalidInput);
+  r = request<Scalar>(0.15, -0.1, 0, 0.9, 1.0);
+  r.speed = inf;
+  expect(r, Status::InvalidInput);
+  r = request<Scalar>(0.15, -0.1, 0, 0.9, 1.0);
+  r.direction.setZero();
+  expect(r, Status::ZeroDirection);
+  expect(request<Scalar>(0.15, -0.1, 0, 0.0, 1.0), Status::NonPositiveDuration);
+  expect(request<Scalar>(0.15, -0.1, 0, -1.0, 1.0), Status::NonPositiveDuration);
+  expect(request<Scalar>(0.15, -0.1, 0, 0.9, 0.0), Status::NonPositiveSpeed);
+  expect(request<Scalar>(0.15, -0.1, 0, 0.9, -2.0), Status::NonPositiveSpeed);
+  expect(request<Scalar>(0.15, -0.1, 0, 0.15, 1.0), Status::DurationTooShort);
+  expect(request<Scalar>(0.8, -0.1, 0, 0.9, 1.0), Status::BallOutOfReach);   // far beyond the strike circle
+  expect(request<Scalar>(0.15, -0.3, 0, 0.9, 1.0), Status::BallOutOfReach);  // kick line misses the circle
+  expect(request<Scalar>(0.15, -0.1, 180, 0.9, 1.0), Status::NoContactPoint);  // backwards
+  expect(request<Scalar>(0.15, -0.04, 0, 0.9, 1.0), Status::DirectionIntoSupportLeg);
+  expect(request<Scalar>(0.15, -0.1, -40, 0.9, 1.0), Status::DirectionIntoSupportLeg);  // comes from inside
+
+  // A reach that only just holds the reference points: every curve bulges out near them.
+  KickFootTrajectory<Scalar> ok;
+  REQUIRE(ok.build(geometry, request<Scalar>(0.15, -0.1, 0, 0.9, 1.0)) == Status::Ok);
+  Scalar farthest_reference(0);
+  for (int i = 0; i < 6; ++i) {
+    farthest_reference = std::max(farthest_reference, (ok.referencePoints().col(i) - geometry.kick_hip).norm());
+  }
+  auto tight = geometry;
+  tight.reach_margin = Scalar(0);
+  tight.max_reach = farthest_reference * (Scalar(1) + kickdyn::test::epsilons<Scalar>(4));
+  CHECK(trajectory.build(tight, request<Scalar>(0.15, -0.1, 0, 0.9, 1.0)) == Status::NoFeasibleSpeed);
+}
