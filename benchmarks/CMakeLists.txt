@@ -10,4 +10,13 @@ endfunction()
 
 # --- bench_trajectory (foundation issue) ---
 # --- bench_dynamics (balance estimation) ---
+kickdyn_add_benchmark(bench_dynamics bench_dynamics.cpp)
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND)
+  target_include_directories(bench_dynamics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(bench_dynamics PRIVATE ${orocos_kdl_LIBRARIES})
+  target_compile_definitions(bench_dynamics PRIVATE KICKDYN_BENCH_HAS_KDL)
+else()
+  message(STATUS "kickdyn: orocos_kdl not found, bench_dynamics runs without its KDL comparison cases")
+endif()
 # --- bench_control (balance control) ---

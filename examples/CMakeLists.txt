@@ -22,4 +22,26 @@ endfunction()
 
 # --- kick_trajectory (foundation issue) ---
 # --- zmp_eval (balance estimation) ---
+if(KICKDYN_HAS_URDF)
+  kickdyn_add_example(zmp_eval zmp_eval.cpp LIBS kickdyn::urdf)
+  target_compile_definitions(zmp_eval PRIVATE KICKDYN_ZMP_EVAL_HAS_URDF)
+else()
+  kickdyn_add_example(zmp_eval zmp_eval.cpp)
+endif()
+set(KICKDYN_ZMP_EVAL_DATA ${PROJECT_SOURCE_DIR}/tests/data)
+kickdyn_add_cli_test(cli_zmp_eval_nao
+  "^id,note,fx,fy,fz,tx,ty,tz,zmp_x,zmp_y,status,dzmpx_dtheta_HeadYaw,.*\n0,zero,.*,ok,.*\n1,moving,.*,ok,.*\n2,thrown,.*,nan,nan,no_ground_contact,nan,"
+  zmp_eval --model nao-v5 --root l_sole --states ${KICKDYN_ZMP_EVAL_DATA}/zmp_eval_nao_states.csv)
+kickdyn_add_cli_test(cli_zmp_eval_independent_mimics "dzmpx_dtheta_RHipYawPitch,dzmpy_dtheta_RHipYawPitch,"
+  zmp_eval --model nao-v6 --root r_sole --independent-mimics --states ${KICKDYN_ZMP_EVAL_DATA}/zmp_eval_nao_states.csv)
+kickdyn_add_cli_test(cli_zmp_eval_bad_row "line 3: column 'dq_HeadPitch' is not a finite number: 'abc'.*exit=2"
+  sh -c "$<TARGET_FILE:zmp_eval> --model nao-v5 --root l_sole --states ${KICKDYN_ZMP_EVAL_DATA}/zmp_eval_bad_row.csv 2>&1 || echo exit=$?")
+kickdyn_add_cli_test(cli_zmp_eval_bad_root "root link 'no_link'.*exit=2"
+  sh -c "$<TARGET_FILE:zmp_eval> --model nao-v5 --root no_link --states ${KICKDYN_ZMP_EVAL_DATA}/zmp_eval_nao_states.csv 2>&1 || echo exit=$?")
+kickdyn_add_cli_test(cli_zmp_eval_missing_file "cannot open states file.*exit=2"
+  sh -c "$<TARGET_FILE:zmp_eval> --model nao-v5 --root l_sole --states no_such.csv 2>&1 || echo exit=$?")
+kickdyn_add_cli_test(cli_zmp_eval_no_model "exit=2"
+  sh -c "$<TARGET_FILE:zmp_eval> --root l_sole --states ${KICKDYN_ZMP_EVAL_DATA}/zmp_eval_nao_states.csv 2>&1 || echo exit=$?")
+kickdyn_add_cli_test(cli_zmp_eval_bad_urdf "zmp_eval: .*exit=2"
+  sh -c "$<TARGET_FILE:zmp_eval> --urdf no_such.urdf --root l_sole --states ${KICKDYN_ZMP_EVAL_DATA}/zmp_eval_nao_states.csv 2>&1 || echo exit=$?")
 # --- preview_control (balance control) ---
