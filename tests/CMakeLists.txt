@@ -28,6 +28,8 @@ kickdyn_add_test(test_bezier test_bezier.cpp)
 kickdyn_add_test(test_clamped_bspline test_clamped_bspline.cpp)
 kickdyn_add_test(test_centripetal_timing test_centripetal_timing.cpp)
 kickdyn_add_test(test_kick_foot_trajectory test_kick_foot_trajectory.cpp)
+kickdyn_add_test(test_nao_kick_geometry test_nao_kick_geometry.cpp)
+kickdyn_add_test(test_trajectory_allocation test_trajectory_allocation.cpp)
 # --- spatial algebra, model, dynamics (balance estimation) ---
 kickdyn_add_test(test_spatial test_spatial.cpp)
 kickdyn_add_test(test_model test_model.cpp)

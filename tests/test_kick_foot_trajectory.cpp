@@ -109,9 +109,10 @@ TEMPLATE_TEST_CASE("kick construction: contact, reference points, knots", "[kick
       CHECK(circle <= 0.16 + tol);
       CHECK(reach <= 0.23 + tol);
       const bool on_boundary = std::abs(circle - 0.16) < tol || std::abs(reach - 0.23) < tol ||
-                               (i == 4 && std::abs(r(1, 4) - lateral_limit) < tol);
+                               std::abs(r(1, i) - lateral_limit) < tol;
       CHECK(on_boundary);
     }
+    CHECK(r(1, 1) <= lateral_limit + tol);
     CHECK(r(1, 4) <= lateral_limit + tol);
     for (int i = 1; i < 5; ++i) {
       CHECK(r(2, i) == Approx(0.02).margin(tol));
@@ -136,7 +137,7 @@ TEMPLATE_TEST_CASE("speed search: reachable after reduction, and v' is the large
   const bool single = std::is_same<Scalar, float>::value;
   const double epsilon = single ? 1e-3 : 1e-7;
   int reduced = 0;
-  for (const auto& [x, y, degrees, speed] : {std::tuple{0.15, -0.12, -20.0, 2.0}, std::tuple{0.15, -0.1, 0.0, 3.0},
+  for (const auto& [x, y, degrees, speed] : {std::tuple{0.15, -0.1, -10.0, 2.5}, std::tuple{0.15, -0.1, 0.0, 3.0},
                                              std::tuple{0.15, -0.08, 45.0, 3.0}, std::tuple{0.15, -0.1, 0.0, 1.0}}) {
     KickFootTrajectory<Scalar> trajectory;
     REQUIRE(trajectory.build(geometry, request<Scalar>(x, y, degrees, 0.9, speed)) == Status::Ok);

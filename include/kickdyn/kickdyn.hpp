@@ -6,6 +6,14 @@
 #include "kickdyn/status.hpp"
 // Parts register themselves below, in data-flow order.
 // @trajectory
+#include "kickdyn/trajectory/bezier.hpp"
+#include "kickdyn/trajectory/clamped_bspline.hpp"
+#include "kickdyn/trajectory/centripetal_timing.hpp"
+#include "kickdyn/trajectory/spline_reach.hpp"
+#include "kickdyn/kick/kick_request.hpp"
+#include "kickdyn/kick/kick_geometry.hpp"
+#include "kickdyn/kick/kick_foot_trajectory.hpp"
+#include "kickdyn/robots/nao_kick_geometry.hpp"
 // @dynamics
 #include "kickdyn/robots/nao.hpp"
 // @control

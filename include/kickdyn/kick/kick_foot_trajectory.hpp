@@ -172,10 +172,8 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
   const Scalar root_kick = sqrt(discriminant_kick);
   behind = std::max(behind, -half_b_kick - root_kick);
   ahead = std::min(ahead, -half_b_kick + root_kick);
-  if (!(behind <= -geometry.lambda1 - geometry.min_segment_length)) {
-    return refuse(Status::BallOutOfReach, "ball too far out: no room to strike out within reach");
-  }
-  // Pull s2 back towards b until the foot keeps the margin to the support leg (lateral coordinate towards it).
+  // Pull s2 (and s1) back towards b until the foot keeps the margin to the support leg (lateral coordinate
+  // towards it).
   const Scalar lateral_limit = inward * hip_xy.y() - geometry.support_leg_margin;
   const Scalar lateral_b = inward * b.y();
   const Scalar lateral_d = inward * d.y();
@@ -188,6 +186,18 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
   if (lateral_d > Scalar(0) && lateral_b + lateral_d * ahead > lateral_limit) {
     ahead = (lateral_limit - lateral_b) / lateral_d;
     pulled_back = true;
+  }
+  bool pulled_in = false;
+  if (lateral_d < Scalar(0) && lateral_b + lateral_d * behind > lateral_limit) {
+    behind = (lateral_limit - lateral_b) / lateral_d;
+    pulled_in = true;
+  }
+  if (!(behind <= -geometry.lambda1 - geometry.min_segment_length)) {
+    if (pulled_in) {
+      return refuse(Status::DirectionIntoSupportLeg,
+                    "the kick direction leaves no room to strike out beside the support leg");
+    }
+    return refuse(Status::BallOutOfReach, "ball too far out: no room to strike out within reach");
   }
   if (!(ahead >= geometry.lambda2 + geometry.min_segment_length)) {
     if (pulled_back) {

@@ -30,8 +30,8 @@ struct KickGeometry {
   Scalar reach_margin = Scalar(0);
   Scalar strike_radius = Scalar(0);       ///< r: radius of the strike/swing circle around the support hip [m]
   Scalar strike_plane_height = Scalar(0); ///< z of r1 … r4 (the plane of s1, s2 and the ball segment) [m]
-  /// The swing point s2 is pulled back along the kick line until the kick-foot origin is at least this far from
-  /// the support hip laterally (towards the kick-foot side) [m].
+  /// The swing point s2 (and the strike-out point s1) are pulled back along the kick line until the kick-foot
+  /// origin is at least this far from the support hip laterally (towards the kick-foot side) [m].
   Scalar support_leg_margin = Scalar(0);
   Scalar lambda1 = Scalar(0);  ///< λ1: ball segment starts λ1 before the ball reference point b [m]
   Scalar lambda2 = Scalar(0);  ///< λ2: and ends λ2 after it [m]
