@@ -41,3 +41,5 @@ if(KICKDYN_HAS_URDF)
   kickdyn_add_test(test_urdf test_urdf.cpp LIBS kickdyn::urdf)
 endif()
 # --- control (balance control) ---
+kickdyn_add_test(test_dare test_dare.cpp)
+kickdyn_add_test(test_finite_horizon_lqr test_finite_horizon_lqr.cpp)
