@@ -44,3 +44,4 @@ endif()
 # --- control (balance control) ---
 kickdyn_add_test(test_dare test_dare.cpp)
 kickdyn_add_test(test_finite_horizon_lqr test_finite_horizon_lqr.cpp)
+kickdyn_add_test(test_preview_controller test_preview_controller.cpp)
