@@ -9,6 +9,7 @@ function(kickdyn_add_benchmark name)
 endfunction()
 
 # --- bench_trajectory (foundation issue) ---
+kickdyn_add_benchmark(bench_trajectory bench_trajectory.cpp)
 # --- bench_dynamics (balance estimation) ---
 kickdyn_add_benchmark(bench_dynamics bench_dynamics.cpp)
 find_package(orocos_kdl QUIET)

@@ -15,9 +15,9 @@ TEMPLATE_TEST_CASE("kick-foot trajectory build and evaluation allocate nothing",
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   const auto geometry = kickdyn::nao::kickGeometry<Scalar>();
   kickdyn::KickRequest<Scalar> request;
-  request.ball = Eigen::Matrix<Scalar, 2, 1>(Scalar(0.15), Scalar(-0.12));
-  request.direction = kickdyn::KickRequest<Scalar>::directionFromDegrees(Scalar(-20));
-  request.speed = Scalar(2);  // reduced: exercises the whole speed search
+  request.ball = Eigen::Matrix<Scalar, 2, 1>(Scalar(0.15), Scalar(-0.1));
+  request.direction = kickdyn::KickRequest<Scalar>::directionFromDegrees(Scalar(-10));
+  request.speed = Scalar(2.5);  // reduced: exercises the whole speed search
   auto left = request;
   left.kick_foot = kickdyn::KickFoot::Left;
   left.ball.y() = -left.ball.y();
@@ -27,20 +27,31 @@ TEMPLATE_TEST_CASE("kick-foot trajectory build and evaluation allocate nothing",
   Vector3 v;
   Vector3 a;
   Scalar sum(0);
+  Status right_status;
+  Status left_status;
+  Status bad_status;
+  bool reduced = false;
+  std::size_t violations = 0;
   {
+    // No Catch assertions in here: a failing one would allocate its message.
     kickdyn::test::NoAllocationScope scope;
-    REQUIRE(trajectory.build(geometry, request) == Status::Ok);
-    CHECK(trajectory.speedReduced());
-    REQUIRE(trajectory.build(geometry, left) == Status::Ok);
+    right_status = trajectory.build(geometry, request);
+    reduced = trajectory.speedReduced();
+    left_status = trajectory.build(geometry, left);
     auto bad = request;
     bad.speed = Scalar(-1);
-    CHECK(trajectory.build(geometry, bad) == Status::NonPositiveSpeed);
+    bad_status = trajectory.build(geometry, bad);
     for (int k = 0; k <= 100; ++k) {
       trajectory.evaluate(trajectory.duration() * static_cast<Scalar>(k) / Scalar(100), p, v, a);
       sum += p.sum() + v.sum() + a.sum() + trajectory.spline().jerk(Scalar(0.01) * static_cast<Scalar>(k)).sum();
     }
-    CHECK(scope.violations() == 0);
+    violations = scope.violations();
   }
+  CHECK(violations == 0);
+  CHECK(right_status == Status::Ok);
+  CHECK(reduced);
+  CHECK(left_status == Status::Ok);
+  CHECK(bad_status == Status::NonPositiveSpeed);
   CHECK(std::isfinite(static_cast<double>(sum)));
 }
 
@@ -52,10 +63,21 @@ TEST_CASE("spline interpolation allocates nothing at a fixed or unchanged size",
   kickdyn::ClampedCubicBSpline<double, 3> dynamic(6);
   const Eigen::VectorXd dynamic_times = times;
   const Eigen::MatrixXd dynamic_points = points;
-  kickdyn::test::NoAllocationScope scope;
-  CHECK(fixed.interpolate(times, points) == Status::Ok);
-  CHECK(dynamic.interpolate(dynamic_times, dynamic_points) == Status::Ok);
-  CHECK(dynamic.position(0.3).allFinite());
-  CHECK(kickdyn::farthestPoint(fixed, Eigen::Vector3d::Zero()).squared_distance > 0);
-  CHECK(scope.violations() == 0);
+  std::size_t violations = 0;
+  Status statuses[2];
+  bool finite = false;
+  double farthest = 0;
+  {
+    kickdyn::test::NoAllocationScope scope;
+    statuses[0] = fixed.interpolate(times, points);
+    statuses[1] = dynamic.interpolate(dynamic_times, dynamic_points);
+    finite = dynamic.position(0.3).allFinite();
+    farthest = kickdyn::farthestPoint(fixed, Eigen::Vector3d::Zero()).squared_distance;
+    violations = scope.violations();
+  }
+  CHECK(violations == 0);
+  CHECK(statuses[0] == Status::Ok);
+  CHECK(statuses[1] == Status::Ok);
+  CHECK(finite);
+  CHECK(farthest > 0);
 }

@@ -251,7 +251,7 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
 /// checked exactly (farthestPoint); if v fails, v is lowered geometrically towards the timing limit until a
 /// reachable speed is found, and the boundary between that speed and the last unreachable one is located by the
 /// Illinois variant of regula falsi on excess(v) = max‖B − hip‖² − d_max², recomputing the maximum every time,
-/// down to a few ulps of v. The answer is always a speed whose curve was checked reachable.
+/// until v is known to 1e-10 relative (4 ulps in float) or the curve touches the reach to 1e-12·d_max². The answer is always a speed whose curve was checked reachable.
 template <typename Scalar>
 Status KickFootTrajectory<Scalar>::searchSpeed(Scalar requested) noexcept {
   using std::abs;
@@ -282,15 +282,27 @@ Status KickFootTrajectory<Scalar>::searchSpeed(Scalar requested) noexcept {
   Spline low_spline;
   FarthestPoint<Scalar> low_farthest;
   bool found = false;
-  Scalar gap = requested - v_min;
+  // Lower v: first a quarter of the way towards v_min, then aiming past the secant root of the last two
+  // unreachable speeds (by half their distance to it), falling back to quarter steps when the secant is no use.
+  Scalar v_previous(0);
+  Scalar excess_previous(0);
   for (int step = 0; step < 48 && !found; ++step) {
-    gap *= Scalar(0.75);
-    const Scalar v = v_min + gap;
+    Scalar v = v_min + Scalar(0.75) * (v_high - v_min);
+    if (step > 0 && excess_previous > excess_high) {
+      const Scalar root_estimate =
+          v_high - excess_high * (v_previous - v_high) / (excess_previous - excess_high);
+      const Scalar aimed = root_estimate - Scalar(0.5) * (v_high - root_estimate);
+      if (aimed > v_min + Scalar(0.25) * (v_high - v_min) && aimed < v_high) {
+        v = aimed;
+      }
+    }
     Scalar excess(0);
-    if (!(v < v_high) || curveAtSpeed(v, candidate, farthest, excess) != Status::Ok) {
-      continue;
+    if (!(v < v_high) || !(v > v_min) || curveAtSpeed(v, candidate, farthest, excess) != Status::Ok) {
+      break;
     }
     if (excess > Scalar(0)) {
+      v_previous = v_high;
+      excess_previous = excess_high;
       v_high = v;
       excess_high = excess;
     } else {
@@ -307,9 +319,12 @@ Status KickFootTrajectory<Scalar>::searchSpeed(Scalar requested) noexcept {
 
   // Illinois: regula falsi that halves the stale end's value when the same end is kept twice.
   int kept_side = 0;
-  const Scalar tolerance = Scalar(4) * Eigen::NumTraits<Scalar>::epsilon();
+  // Done when v is known to 1e-10 relative (a few ulps in float), or the curve touches the reach to 1e-12.
+  const Scalar epsilon = Eigen::NumTraits<Scalar>::epsilon();
+  const Scalar tolerance = Scalar(4) * epsilon > Scalar(1e-10) ? Scalar(4) * epsilon : Scalar(1e-10);
+  const Scalar touching = Scalar(1e-12) * max_reach_ * max_reach_;
   for (int iteration = 0; iteration < 100; ++iteration) {
-    if (v_high - v_low <= tolerance * v_high || excess_low == Scalar(0)) {
+    if (v_high - v_low <= tolerance * v_high || -excess_low <= touching) {
       break;
     }
     Scalar v = v_high - excess_high * (v_high - v_low) / (excess_high - excess_low);

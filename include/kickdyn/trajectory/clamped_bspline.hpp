@@ -58,8 +58,11 @@ class ClampedCubicBSpline {
       times_(i) = static_cast<Scalar>(i) / static_cast<Scalar>(points - 1);
     }
     control_points_.setZero();
+    polynomials_.setZero();
+    for (Eigen::Index i = 0; i + 1 < points; ++i) {
+      inverse_span_length_(i) = Scalar(1) / (times_(i + 1) - times_(i));
+    }
     buildKnotVector();
-    buildSpanPolynomials();
   }
 
   /// Interpolates `points` (Dim × count, column i reached at times(i)). Status::DimensionMismatch for sizes that
@@ -86,7 +89,7 @@ class ClampedCubicBSpline {
     times_ = times;
     buildKnotVector();
     solveControlPoints(points);
-    buildSpanPolynomials();
+    buildSpanPolynomials(points);
     return Status::Ok;
   }
 
@@ -232,35 +235,23 @@ class ClampedCubicBSpline {
     }
   }
 
-  /// Blossom b(a1, a2, a3) of the span's cubic from its four de Boor points (de Boor's algorithm with one argument
-  /// per level); b(u,u,u) = B(u). Used to get each span's Bezier points exactly, without sampling.
-  Point blossom(Eigen::Index span, Scalar a1, Scalar a2, Scalar a3) const noexcept {
-    Point level[4];
-    for (int j = 0; j < 4; ++j) {
-      level[j] = control_points_.col(span - 3 + j);
-    }
-    const Scalar arguments[3] = {a1, a2, a3};
-    for (int r = 1; r <= 3; ++r) {
-      const Scalar a = arguments[r - 1];
-      for (int j = 3; j >= r; --j) {
-        const Eigen::Index i = span - 3 + j;
-        const Scalar denominator = knots_(i + 4 - r) - knots_(i);
-        const Scalar alpha = (a - knots_(i)) / denominator;
-        level[j] = (Scalar(1) - alpha) * level[j - 1] + alpha * level[j];
-      }
-    }
-    return level[3];
-  }
-
-  void buildSpanPolynomials() noexcept {
+  /// Each span's Bezier points, hence its cubic: the ends are the interpolated points; the inner two are the
+  /// blossoms b(t_i, t_i, t_{i+1}) and b(t_i, t_{i+1}, t_{i+1}), which lie on the de Boor leg d_{i+1} d_{i+2}
+  /// (d_{i+1} = b(u_{i+2}, t_i, t_{i+1}), d_{i+2} = b(t_i, t_{i+1}, u_{i+5}); blossoms are affine in each argument,
+  /// Farin 2002).
+  template <typename PointsDerived>
+  void buildSpanPolynomials(const Eigen::MatrixBase<PointsDerived>& points) noexcept {
     for (Eigen::Index i = 0; i < spanCount(); ++i) {
-      const Eigen::Index span = i + 3;
+      const Scalar before = knots_(i + 2);
       const Scalar a = times_(i);
       const Scalar b = times_(i + 1);
-      const Point b0 = blossom(span, a, a, a);
-      const Point b1 = blossom(span, a, a, b);
-      const Point b2 = blossom(span, a, b, b);
-      const Point b3 = blossom(span, b, b, b);
+      const Scalar after = knots_(i + 5);
+      const Scalar inverse_leg = Scalar(1) / (after - before);
+      const Point leg = control_points_.col(i + 2) - control_points_.col(i + 1);
+      const Point b0 = points.col(i);
+      const Point b1 = control_points_.col(i + 1) + ((a - before) * inverse_leg) * leg;
+      const Point b2 = control_points_.col(i + 1) + ((b - before) * inverse_leg) * leg;
+      const Point b3 = points.col(i + 1);
       polynomials_.col(4 * i) = b0;
       polynomials_.col(4 * i + 1) = Scalar(3) * (b1 - b0);
       polynomials_.col(4 * i + 2) = Scalar(3) * (b2 - Scalar(2) * b1 + b0);

@@ -13,6 +13,8 @@
 #include "kickdyn/config.hpp"
 #include "kickdyn/trajectory/clamped_bspline.hpp"
 
+#include <utility>
+
 namespace kickdyn {
 
 namespace detail {
@@ -30,11 +32,16 @@ void evaluatePolynomial(const Scalar* coefficients, int degree, Scalar x, Scalar
 
 /// The root of a polynomial that is monotone on [a, b] with p(a), p(b) of strictly opposite signs.
 template <typename Scalar>
-Scalar bracketedRoot(const Scalar* coefficients, int degree, Scalar a, Scalar b, Scalar value_a) noexcept {
+Scalar bracketedRoot(const Scalar* coefficients, int degree, Scalar a, Scalar b, Scalar value_a,
+                     Scalar value_b) noexcept {
   using std::abs;
   const Scalar tolerance = Scalar(2) * Eigen::NumTraits<Scalar>::epsilon();
   const bool rising = value_a < Scalar(0);
-  Scalar x = Scalar(0.5) * (a + b);
+  // Start at the regula-falsi point of the bracket (a monotone function: usually close to the root).
+  Scalar x = a - value_a * (b - a) / (value_b - value_a);
+  if (!(x > a && x < b)) {
+    x = Scalar(0.5) * (a + b);
+  }
   for (int iteration = 0; iteration < 100; ++iteration) {
     Scalar value;
     Scalar slope;
@@ -47,11 +54,18 @@ Scalar bracketedRoot(const Scalar* coefficients, int degree, Scalar a, Scalar b,
     } else {
       b = x;
     }
+    if (slope != Scalar(0)) {
+      const Scalar step = value / slope;
+      if (abs(step) <= tolerance * (Scalar(1) + abs(x))) {
+        const Scalar root = x - step;
+        return root < a ? a : (root > b ? b : root);
+      }
+    }
     Scalar next = slope != Scalar(0) ? x - value / slope : a;
     if (!(next > a && next < b)) {
       next = Scalar(0.5) * (a + b);
     }
-    if (abs(next - x) <= tolerance * (Scalar(1) + abs(x)) || b - a <= tolerance) {
+    if (b - a <= tolerance * (Scalar(1) + abs(a))) {
       return next;
     }
     x = next;
@@ -59,9 +73,11 @@ Scalar bracketedRoot(const Scalar* coefficients, int degree, Scalar a, Scalar b,
   return x;
 }
 
-/// Sign changes of a polynomial (degree ≤ 6) inside (0, 1), ascending; returns their number.
+/// Sign changes of a polynomial (degree ≤ 6) inside (0, 1), ascending; returns their number. With
+/// `falling_only` just those from + to − (the maxima of the polynomial's antiderivative).
 template <typename Scalar>
-int signChangesInUnitInterval(const Scalar* coefficients, int degree, Scalar* roots) noexcept {
+int signChangesInUnitInterval(const Scalar* coefficients, int degree, Scalar* roots,
+                              bool falling_only = false) noexcept {
   while (degree > 0 && coefficients[degree] == Scalar(0)) {
     --degree;
   }
@@ -75,6 +91,29 @@ int signChangesInUnitInterval(const Scalar* coefficients, int degree, Scalar* ro
       return 1;
     }
     return 0;
+  }
+  if (degree == 2) {
+    // Simple roots of c₂x² + c₁x + c₀ without cancellation (a double root is no sign change).
+    using std::sqrt;
+    const Scalar a = coefficients[2];
+    const Scalar b = coefficients[1];
+    const Scalar c = coefficients[0];
+    const Scalar discriminant = b * b - Scalar(4) * a * c;
+    if (!(discriminant > Scalar(0))) {
+      return 0;
+    }
+    const Scalar q = Scalar(-0.5) * (b + (b >= Scalar(0) ? sqrt(discriminant) : -sqrt(discriminant)));
+    Scalar candidates[2] = {q / a, q != Scalar(0) ? c / q : Scalar(0)};
+    if (candidates[1] < candidates[0]) {
+      std::swap(candidates[0], candidates[1]);
+    }
+    int count = 0;
+    for (const Scalar root : candidates) {
+      if (root > Scalar(0) && root < Scalar(1)) {
+        roots[count++] = root;
+      }
+    }
+    return count;
   }
   Scalar derivative[6];
   for (int k = 0; k < degree; ++k) {
@@ -91,8 +130,9 @@ int signChangesInUnitInterval(const Scalar* coefficients, int degree, Scalar* ro
   for (int k = 0; k <= inner; ++k) {
     Scalar value_b;
     evaluatePolynomial(coefficients, degree, breaks[k + 1], value_b, slope);
-    if ((value_a < Scalar(0) && value_b > Scalar(0)) || (value_a > Scalar(0) && value_b < Scalar(0))) {
-      roots[count++] = bracketedRoot(coefficients, degree, breaks[k], breaks[k + 1], value_a);
+    if ((value_a < Scalar(0) && value_b > Scalar(0) && !falling_only) ||
+        (value_a > Scalar(0) && value_b < Scalar(0))) {
+      roots[count++] = bracketedRoot(coefficients, degree, breaks[k], breaks[k + 1], value_a, value_b);
     }
     value_a = value_b;
   }
@@ -114,20 +154,23 @@ template <typename Scalar, int Dim, int NumPoints, typename Derived>
 FarthestPoint<Scalar> farthestPoint(const ClampedCubicBSpline<Scalar, Dim, NumPoints>& spline,
                                     const Eigen::MatrixBase<Derived>& centre) noexcept {
   using Point = Eigen::Matrix<Scalar, Dim, 1>;
-  // Bernstein-from-power weights C(i, j)/C(6, j) for the degree-6 upper bound.
-  static constexpr double kBinomial6[7] = {1, 6, 15, 20, 15, 6, 1};
   FarthestPoint<Scalar> best;
-  best.time = spline.startTime();
-  best.squared_distance = (spline.position(spline.startTime()) - centre).squaredNorm();
   const Eigen::Index spans = spline.spanCount();
   const auto& times = spline.times();
+  // The interpolated points first, so that the bound below prunes as many spans as possible.
+  best.time = spline.startTime();
+  best.squared_distance = (spline.spanPolynomial(0).col(0) - centre).squaredNorm();
   for (Eigen::Index i = 0; i < spans; ++i) {
     const auto e = spline.spanPolynomial(i);
-    const Point end_point = e.col(0) + e.col(1) + e.col(2) + e.col(3);
-    const Scalar end_value = (end_point - centre).squaredNorm();
+    const Scalar end_value = (e.col(0) + e.col(1) + e.col(2) + e.col(3) - centre).squaredNorm();
     if (end_value > best.squared_distance) {
       best = {end_value, times(i + 1), i};
     }
+  }
+  // A bound within round-off of the best value cannot hide a larger maximum worth finding.
+  const Scalar slack = Scalar(1) + Scalar(16) * Eigen::NumTraits<Scalar>::epsilon();
+  for (Eigen::Index i = 0; i < spans; ++i) {
+    const auto e = spline.spanPolynomial(i);
     Point q[4] = {e.col(0) - centre, e.col(1), e.col(2), e.col(3)};
     Scalar f[7];
     for (int m = 0; m <= 6; ++m) {
@@ -136,17 +179,24 @@ FarthestPoint<Scalar> farthestPoint(const ClampedCubicBSpline<Scalar, Dim, NumPo
         f[m] += q[a].dot(q[m - a]);
       }
     }
+    // Bernstein coefficients bₖ = Σⱼ C(k, j)/C(6, j)·fⱼ; their maximum bounds f on [0, 1].
+    static constexpr double kWeights[7][7] = {
+        {1, 0, 0, 0, 0, 0, 0},
+        {1, 1.0 / 6, 0, 0, 0, 0, 0},
+        {1, 2.0 / 6, 1.0 / 15, 0, 0, 0, 0},
+        {1, 3.0 / 6, 3.0 / 15, 1.0 / 20, 0, 0, 0},
+        {1, 4.0 / 6, 6.0 / 15, 4.0 / 20, 1.0 / 15, 0, 0},
+        {1, 5.0 / 6, 10.0 / 15, 10.0 / 20, 5.0 / 15, 1.0 / 6, 0},
+        {1, 1, 1, 1, 1, 1, 1}};
     Scalar bound = f[0];
     for (int k = 1; k <= 6; ++k) {
-      Scalar bernstein(0);
-      Scalar binomial_ik(1);
-      for (int j = 0; j <= k; ++j) {
-        bernstein += binomial_ik / static_cast<Scalar>(kBinomial6[j]) * f[j];
-        binomial_ik = binomial_ik * static_cast<Scalar>(k - j) / static_cast<Scalar>(j + 1);
+      Scalar bernstein = f[0];
+      for (int j = 1; j <= k; ++j) {
+        bernstein += static_cast<Scalar>(kWeights[k][j]) * f[j];
       }
       bound = bernstein > bound ? bernstein : bound;
     }
-    if (!(bound > best.squared_distance)) {
+    if (!(bound > slack * best.squared_distance)) {
       continue;
     }
     Scalar slope_coefficients[6];
@@ -154,7 +204,7 @@ FarthestPoint<Scalar> farthestPoint(const ClampedCubicBSpline<Scalar, Dim, NumPo
       slope_coefficients[k] = static_cast<Scalar>(k + 1) * f[k + 1];
     }
     Scalar critical[6];
-    const int count = detail::signChangesInUnitInterval(slope_coefficients, 5, critical);
+    const int count = detail::signChangesInUnitInterval(slope_coefficients, 5, critical, true);
     for (int k = 0; k < count; ++k) {
       Scalar value;
       Scalar slope;
