@@ -13,6 +13,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -70,7 +72,7 @@ void datablock(std::FILE* gp, const char* name, const std::vector<std::vector<do
   std::fprintf(gp, "EOD\n");
 }
 
-// Side view (x forward, z up) of a curve, split into reachable and unreachable pieces.
+// Top view (x forward, y left) of a curve, split into reachable and unreachable pieces (3-D distance to the hip).
 void curveBlocks(std::FILE* gp, const char* prefix, const Trajectory::Spline& spline, const Eigen::Vector3d& hip,
                  double reach) {
   std::vector<std::vector<double>> inside;
@@ -82,10 +84,10 @@ void curveBlocks(std::FILE* gp, const char* prefix, const Trajectory::Spline& sp
     const Eigen::Vector3d p = spline.position(t);
     const bool out = (p - hip).norm() > reach;
     if (i > 0 && out != was_outside) {
-      (out ? inside : outside).push_back({p.x(), p.z()});  // join the pieces
+      (out ? inside : outside).push_back({p.x(), p.y()});  // join the pieces
       (out ? inside : outside).push_back({});
     }
-    (out ? outside : inside).push_back({p.x(), p.z()});
+    (out ? outside : inside).push_back({p.x(), p.y()});
     was_outside = out;
   }
   const std::string in_name = std::string(prefix) + "_in";
@@ -97,47 +99,61 @@ void curveBlocks(std::FILE* gp, const char* prefix, const Trajectory::Spline& sp
   datablock(gp, out_name.c_str(), outside);
   std::vector<std::vector<double>> control;
   for (Eigen::Index j = 0; j < spline.controlPoints().cols(); ++j) {
-    control.push_back({spline.controlPoints()(0, j), spline.controlPoints()(2, j)});
+    control.push_back({spline.controlPoints()(0, j), spline.controlPoints()(1, j)});
   }
   datablock(gp, (std::string(prefix) + "_deboor").c_str(), control);
 }
 
-bool plot(const Trajectory& trajectory, const std::string& file) {
+bool plot(const Trajectory& trajectory, const Eigen::Vector3d& support_hip, double strike_radius,
+          double plane_height, const std::string& file) {
   std::FILE* gp = popen("gnuplot 2>/dev/null", "w");
   if (gp == nullptr) {
     return false;
   }
   const Eigen::Vector3d hip = trajectory.kickHip();
   const double reach = trajectory.maxReach();
+  // The reach sphere cut by the strike plane, where r1 … r4 lie.
+  const double section = std::sqrt(std::max(0.0, reach * reach - std::pow(hip.z() - plane_height, 2)));
   curveBlocks(gp, "req", trajectory.requestedSpeedSpline(), hip, reach);
   curveBlocks(gp, "ok", trajectory.spline(), hip, reach);
   std::vector<std::vector<double>> references;
   for (Eigen::Index j = 0; j < 6; ++j) {
-    references.push_back({trajectory.referencePoints()(0, j), trajectory.referencePoints()(2, j)});
+    references.push_back({trajectory.referencePoints()(0, j), trajectory.referencePoints()(1, j)});
   }
   datablock(gp, "refs", references);
-  datablock(gp, "hip", {{hip.x(), hip.z()}});
-  std::fprintf(gp, "set terminal pngcairo size 1400,620 font 'Sans,11'\nset output '%s'\n", file.c_str());
+  datablock(gp, "hips", {{hip.x(), hip.y()}, {support_hip.x(), support_hip.y()}});
+  const Eigen::Vector2d ball = trajectory.ball();
+  const Eigen::Vector2d arrow = ball + 0.08 * trajectory.direction();
+  std::fprintf(gp, "set terminal pngcairo size 1400,720 font 'Sans,11'\nset output '%s'\n", file.c_str());
   std::fprintf(gp,
-               "set multiplot layout 1,2 title 'kick-foot trajectory, side view (x forward, z up), support-foot "
-               "sole frame [m]'\n"
-               "set size ratio -1\nset grid\nset xlabel 'x [m]'\nset ylabel 'z [m]'\n"
-               "set xrange [%.6g:%.6g]\nset yrange [-0.06:%.6g]\nset key top left box opaque\n"
-               "set object 1 circle at %.9g,%.9g size %.9g fs empty border rgb '#888888' dt 2 behind\n"
-               "set label 1 'hip' at %.9g,%.9g offset 0.5,0.5\n",
-               hip.x() - reach - 0.03, hip.x() + reach + 0.03, hip.z() + 0.04, hip.x(), hip.z(), reach, hip.x(),
-               hip.z());
+               "set multiplot layout 1,2 title 'kick-foot trajectory (Wenk and Roefer 2014, Fig. 2): top view of "
+               "the support-foot sole frame [m]'\n"
+               "set size ratio -1\nset grid\nset xlabel 'x [m] (forward)'\nset ylabel 'y [m] (left)'\n"
+               "set xrange [-0.26:0.3]\nset yrange [-0.3:0.12]\nset key bottom left box opaque font ',9'\n"
+               "set object 1 circle at %.9g,%.9g size %.9g fs empty border rgb '#555555' dt 2 lw 1.5 behind\n"
+               "set object 2 circle at %.9g,%.9g size %.9g fs empty border rgb '#bbbbbb' dt 3 behind\n"
+               "set object 3 circle at %.9g,%.9g size 0.05 fs transparent solid 0.25 border rgb '#ff8c00' "
+               "fc rgb '#ff8c00' behind\n"
+               "set arrow 1 from %.9g,%.9g to %.9g,%.9g lw 2 lc rgb '#ff8c00'\n"
+               "set label 1 'kick hip' at %.9g,%.9g offset 0.6,-0.6 font ',9'\n"
+               "set label 2 'support hip' at %.9g,%.9g offset 0.6,0.6 font ',9'\n"
+               "set label 3 'ball' at %.9g,%.9g offset 0,2.2 font ',9' center\n",
+               hip.x(), hip.y(), section, support_hip.x(), support_hip.y(), strike_radius, ball.x(), ball.y(),
+               ball.x(), ball.y(), arrow.x(), arrow.y(), hip.x(), hip.y(), support_hip.x(), support_hip.y(),
+               ball.x(), ball.y());
   const char* plot_line =
-      "plot $hip using 1:2 with points pt 7 ps 1 lc rgb 'black' notitle, "
-      "NaN with lines dt 2 lc rgb '#888888' title 'reach sphere section (d_{max})', "
-      "$%s_in using 1:2 with lines lw 2.5 lc rgb '#1f4fd8' title 'reachable', "
-      "$%s_out using 1:2 with lines lw 3.5 lc rgb '#e01010' title 'unreachable', "
+      "plot $hips using 1:2 with points pt 7 ps 1 lc rgb 'black' notitle, "
+      "NaN with lines dt 2 lw 1.5 lc rgb '#555555' title 'reach sphere in the strike plane', "
+      "NaN with lines dt 3 lc rgb '#bbbbbb' title 'strike circle (radius r)', "
+      "$%s_in using 1:2 with lines lw 2.5 lc rgb '#1f4fd8' title 'trajectory, reachable', "
+      "$%s_out using 1:2 with lines lw 4 lc rgb '#e01010' title 'trajectory, unreachable', "
       "$%s_deboor using 1:2 with linespoints pt 7 ps 1.2 dt 3 lc rgb '#d62728' title 'de Boor points', "
-      "$refs using 1:2 with points pt 6 ps 1.6 lc rgb '#2ca02c' title 'reference points r_0..r_5'\n";
+      "$refs using 1:2 with points pt 6 ps 1.6 lw 1.5 lc rgb '#2ca02c' title 'reference points r_0 … r_5'\n";
   std::fprintf(gp, "set title 'requested speed v = %.3f m/s%s'\n", trajectory.requestedSpeed(),
-               trajectory.speedReduced() ? " (partly unreachable)" : " (reachable)");
+               trajectory.speedReduced() ? ": partly out of reach" : ": reachable");
   std::fprintf(gp, plot_line, "req", "req", "req");
-  std::fprintf(gp, "set title 'after speed reduction v'' = %.3f m/s'\n", trajectory.speed());
+  std::fprintf(gp, "set title \"%s v' = %.3f m/s: reachable\"\n",
+               trajectory.speedReduced() ? "after speed reduction," : "no reduction needed,", trajectory.speed());
   std::fprintf(gp, plot_line, "ok", "ok", "ok");
   std::fprintf(gp, "unset multiplot\nset output\n");
   return pclose(gp) == 0;
@@ -222,7 +238,9 @@ int main(int argc, char** argv) {
   std::cout << out.dump() << '\n';
 
   if (!plot_file.empty()) {
-    if (plot(trajectory, plot_file)) {
+    const auto foot_geometry = geometry.forFoot(request.kick_foot);
+    if (plot(trajectory, foot_geometry.support_hip, foot_geometry.strike_radius, foot_geometry.strike_plane_height,
+             plot_file)) {
       std::cerr << "kick_trajectory: plot written to " << plot_file << '\n';
     } else {
       std::cerr << "kick_trajectory: gnuplot not available or failed, no plot written\n";
