@@ -263,6 +263,10 @@ TEMPLATE_TEST_CASE("every bad request gets its named status, never a NaN curve",
   expect(request<Scalar>(0.15, -0.04, 0, 0.9, 1.0), Status::DirectionIntoSupportLeg);
   expect(request<Scalar>(0.15, -0.1, -40, 0.9, 1.0), Status::DirectionIntoSupportLeg);  // comes from inside
 
+  auto broken = geometry;
+  broken.max_reach = nan;
+  CHECK(trajectory.build(broken, request<Scalar>(0.15, -0.1, 0, 0.9, 1.0)) == Status::InvalidInput);
+
   // A reach that only just holds the reference points: every curve bulges out near them.
   KickFootTrajectory<Scalar> ok;
   REQUIRE(ok.build(geometry, request<Scalar>(0.15, -0.1, 0, 0.9, 1.0)) == Status::Ok);

@@ -121,6 +121,9 @@ template <typename Scalar>
 Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geometry,
                                          const KickRequest<Scalar>& request) noexcept {
   using std::sqrt;
+  if (!right_geometry.plausible()) {
+    return refuse(Status::InvalidInput, "kick geometry is not valid (KickGeometry::validate() names the value)");
+  }
   if (!request.ball.allFinite() || !request.direction.allFinite() || !isFinite(request.duration) ||
       !isFinite(request.speed)) {
     return refuse(Status::InvalidInput, "ball, direction, duration and speed must be finite");

@@ -68,6 +68,17 @@ struct KickGeometry {
     return parameters;
   }
 
+  /// The numbers build() relies on are finite and positive where they must be (validate() says which is not).
+  bool plausible() const noexcept {
+    return support_hip.allFinite() && kick_hip.allFinite() && start.allFinite() && end.allFinite() &&
+           foot_contour.controlPoints().allFinite() && max_reach > Scalar(0) && isFinite(max_reach) &&
+           strike_radius > Scalar(0) && isFinite(strike_radius) && isFinite(strike_plane_height) &&
+           reach_margin >= Scalar(0) && reach_margin < max_reach && support_leg_margin >= Scalar(0) &&
+           isFinite(support_leg_margin) && lambda1 >= Scalar(0) && lambda2 >= Scalar(0) &&
+           lambda1 + lambda2 > Scalar(0) && isFinite(lambda1 + lambda2) && return_cap_fraction > Scalar(0) &&
+           min_segment_length > Scalar(0) && isFinite(min_segment_length);
+  }
+
   /// Configuration check; throws std::invalid_argument naming the first bad value.
   void validate() const {
     auto require = [](bool ok, const char* what) {
