@@ -139,6 +139,47 @@ int signChangesInUnitInterval(const Scalar* coefficients, int degree, Scalar* ro
   return count;
 }
 
+/// Where a polynomial of degree 4 or 5 falls through zero in (0, 1), decided from its Bernstein coefficients:
+/// their sign changes bound its roots, and exactly one sign change means exactly one root (Farin 2002, variation
+/// diminishing). Returns 1 (root written), 0 (no + to − change) or −1 (undecided: several roots possible).
+template <typename Scalar>
+int singleFallingRoot(const Scalar* coefficients, int degree, Scalar& root) noexcept {
+  // C(k, j)/C(n, j) for n = 4 and n = 5 (Bernstein from power basis).
+  static constexpr double kWeights4[5][5] = {
+      {1, 0, 0, 0, 0}, {1, 1.0 / 4, 0, 0, 0}, {1, 2.0 / 4, 1.0 / 6, 0, 0}, {1, 3.0 / 4, 3.0 / 6, 1.0 / 4, 0},
+      {1, 1, 1, 1, 1}};
+  static constexpr double kWeights5[6][6] = {{1, 0, 0, 0, 0, 0},
+                                             {1, 1.0 / 5, 0, 0, 0, 0},
+                                             {1, 2.0 / 5, 1.0 / 10, 0, 0, 0},
+                                             {1, 3.0 / 5, 3.0 / 10, 1.0 / 10, 0, 0},
+                                             {1, 4.0 / 5, 6.0 / 10, 4.0 / 10, 1.0 / 5, 0},
+                                             {1, 1, 1, 1, 1, 1}};
+  if (degree != 4 && degree != 5) {
+    return -1;
+  }
+  int variations = 0;
+  Scalar first = coefficients[0];
+  Scalar previous = first;
+  Scalar last = first;
+  for (int k = 1; k <= degree; ++k) {
+    Scalar bernstein = coefficients[0];
+    for (int j = 1; j <= k; ++j) {
+      bernstein += static_cast<Scalar>(degree == 4 ? kWeights4[k][j] : kWeights5[k][j]) * coefficients[j];
+    }
+    variations += (bernstein < Scalar(0)) != (previous < Scalar(0)) ? 1 : 0;
+    previous = bernstein;
+    last = bernstein;
+  }
+  if (first == Scalar(0) || last == Scalar(0) || variations > 1) {
+    return -1;
+  }
+  if (variations == 0 || !(first > Scalar(0))) {
+    return 0;
+  }
+  root = bracketedRoot(coefficients, degree, Scalar(0), Scalar(1), first, last);
+  return 1;
+}
+
 }  // namespace detail
 
 /// Where a spline is farthest from a point: the squared distance, the time and the span.
@@ -203,8 +244,18 @@ FarthestPoint<Scalar> farthestPoint(const ClampedCubicBSpline<Scalar, Dim, NumPo
     for (int k = 0; k < 6; ++k) {
       slope_coefficients[k] = static_cast<Scalar>(k + 1) * f[k + 1];
     }
+    // A span starting at rest has f′(0) = 0 exactly: divide that root out (f′ = s·g) before looking inside.
+    const bool at_rest = slope_coefficients[0] == Scalar(0);
+    const Scalar* inner = at_rest ? slope_coefficients + 1 : slope_coefficients;
+    const int inner_degree = at_rest ? 4 : 5;
     Scalar critical[6];
-    const int count = detail::signChangesInUnitInterval(slope_coefficients, 5, critical, true);
+    int count = 0;
+    const int single = detail::singleFallingRoot(inner, inner_degree, critical[0]);
+    if (single >= 0) {
+      count = single;
+    } else {
+      count = detail::signChangesInUnitInterval(inner, inner_degree, critical, true);
+    }
     for (int k = 0; k < count; ++k) {
       Scalar value;
       Scalar slope;
