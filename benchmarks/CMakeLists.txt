@@ -21,3 +21,4 @@ else()
   message(STATUS "kickdyn: orocos_kdl not found, bench_dynamics runs without its KDL comparison cases")
 endif()
 # --- bench_control (balance control) ---
+kickdyn_add_benchmark(bench_control bench_control.cpp)

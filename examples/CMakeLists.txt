@@ -52,3 +52,20 @@ kickdyn_add_cli_test(cli_zmp_eval_no_model "exit=2"
 kickdyn_add_cli_test(cli_zmp_eval_bad_urdf "zmp_eval: .*exit=2"
   sh -c "$<TARGET_FILE:zmp_eval> --urdf no_such.urdf --root l_sole --states ${KICKDYN_ZMP_EVAL_DATA}/zmp_eval_nao_states.csv 2>&1 || echo exit=$?")
 # --- preview_control (balance control) ---
+kickdyn_add_example(preview_control preview_control.cpp)
+kickdyn_add_cli_test(cli_preview_control_run
+  "^t,ref_x,ref_y,zmp_x,zmp_y,com_x,com_y,com_vx,com_vy,com_ax,com_ay,jerk_x,jerk_y\n0,0,0,0,0,0,0,0,0,0,0,[-0-9.e]+,[-0-9.e]+\n0.01,"
+  preview_control --dt 0.01 --zc 0.2 --preview 0.5)
+kickdyn_add_cli_test(cli_preview_control_gains
+  "^{\"Gi\": [0-9.e+-]+, \"Gx\": \\[[0-9.e+-]+, [0-9.e+-]+, [0-9.e+-]+\\], \"Gp\": \\[-[0-9.e+-]+, [-0-9.e+, ]+\\]}\n$"
+  preview_control --dt 0.005 --zc 0.814 --r 1e-6 --steps 4 --gains)
+kickdyn_add_cli_test(cli_preview_control_reference "\n0.02,0,0.01,"
+  sh -c "printf 't,zmp_x,zmp_y\\n0,0,0\\n0.01,0,0.01\\n0.02,0,0.01\\n' > preview_control_reference.csv && $<TARGET_FILE:preview_control> --dt 0.01 --zc 0.2 --steps 20 --reference preview_control_reference.csv")
+kickdyn_add_cli_test(cli_preview_control_bad_dt "dt = 0 must be finite and positive.*exit=2"
+  sh -c "$<TARGET_FILE:preview_control> --dt 0 --zc 0.2 --steps 10 2>&1 || echo exit=$?")
+kickdyn_add_cli_test(cli_preview_control_bad_r "r = nan must be finite and positive.*exit=2"
+  sh -c "$<TARGET_FILE:preview_control> --dt 0.01 --zc 0.2 --r nan --steps 10 2>&1 || echo exit=$?")
+kickdyn_add_cli_test(cli_preview_control_no_preview "exactly one of --preview S and --steps N.*exit=2"
+  sh -c "$<TARGET_FILE:preview_control> --dt 0.01 --zc 0.2 2>&1 || echo exit=$?")
+kickdyn_add_cli_test(cli_preview_control_bad_reference "cannot open reference file.*exit=2"
+  sh -c "$<TARGET_FILE:preview_control> --dt 0.01 --zc 0.2 --steps 10 --reference no_such.csv 2>&1 || echo exit=$?")

@@ -47,5 +47,7 @@ kickdyn_add_test(test_finite_horizon_lqr test_finite_horizon_lqr.cpp)
 kickdyn_add_test(test_preview_controller test_preview_controller.cpp)
 kickdyn_add_test(test_zmp_lqr_balancer test_zmp_lqr_balancer.cpp)
 kickdyn_add_test(test_control_allocation test_control_allocation.cpp)
+kickdyn_add_test(test_zmp_lqr_balancer_nao test_zmp_lqr_balancer_nao.cpp)
 # --- kinematics (engine issue) ---
 kickdyn_add_test(test_nao_leg_ik test_nao_leg_ik.cpp)
+kickdyn_add_test(test_com_ik test_com_ik.cpp)
