@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "kickdyn/control/finite_horizon_lqr.hpp"
 #include "kickdyn/control/zmp_lqr_balancer.hpp"
 #include "support/approx.hpp"
 #include "support/lqr_reference.hpp"
@@ -95,6 +96,29 @@ TEST_CASE("balancer model equals the linearised ZMP change of the paired joints 
     CHECK_THAT(Eigen::Vector4d(next(2), next(3), next(4), next(5)),
                IsApprox(Eigen::Vector4d(nextVelocity(0), nextAcceleration(0), nextVelocity(1), nextAcceleration(1)),
                         1e-15, 1e-12));
+  }
+}
+
+TEST_CASE("balancer gain is the finite-horizon gain of its model (structured recursion vs generic and batch)",
+          "[balancer]") {
+  for (const Derivatives& d : cartTableLikeDerivatives(8, 21)) {
+    for (const int horizon : {0, 1, 4, 100, 300}) {
+      kickdyn::ZmpLqrBalancerParameters<double> parameters;
+      parameters.horizon = horizon;
+      kickdyn::ZmpLqrBalancer<double> balancer(parameters);
+      kickdyn::ZmpLqrBalancerStep<double> step;
+      REQUIRE(balancer.update(d, Eigen::Vector2d(0.01, 0.0), Eigen::Vector2d::Zero(), step) == Status::Ok);
+      kickdyn::FiniteHorizonLqr<double, 6, 2> lqr;
+      Eigen::Matrix<double, 2, 6> generic;
+      REQUIRE(lqr.computeGain(balancer.A(), balancer.B(), balancer.Q(), balancer.R(), horizon, generic) ==
+              Status::Ok);
+      CHECK_THAT(Eigen::MatrixXd(step.gain), IsApprox(Eigen::MatrixXd(generic), 0.0, 1e-9));
+      if (horizon <= 4) {
+        const Eigen::MatrixXd batch =
+            kickdyn::test::batchFirstGain(balancer.A(), balancer.B(), balancer.Q(), balancer.R(), horizon);
+        CHECK_THAT(Eigen::MatrixXd(step.gain), IsApprox(batch, 0.0, 1e-7));
+      }
+    }
   }
 }
 

@@ -10,7 +10,6 @@
 #pragma once
 
 #include "kickdyn/config.hpp"
-#include "kickdyn/control/finite_horizon_lqr.hpp"
 #include "kickdyn/control/support_leg_zmp_derivatives.hpp"
 #include "kickdyn/status.hpp"
 
@@ -64,6 +63,8 @@ class ZmpLqrBalancer {
     Q_.diagonal() << parameters.error_weight, parameters.error_weight, parameters.velocity_weight,
         parameters.acceleration_weight, parameters.velocity_weight, parameters.acceleration_weight;
     R_ = Eigen::Matrix<Scalar, 2, 2>::Identity() * parameters.jerk_weight;
+    b0_ = parameters.dt * parameters.dt / Scalar(2);
+    b1_ = parameters.dt;
     buildLinearModel(SupportLegZmpDerivatives<Scalar>{}, parameters, A_, B_);
   }
 
@@ -133,10 +134,14 @@ class ZmpLqrBalancer {
       return Status::InvalidInput;
     }
     buildLinearModel(derivatives, parameters_, A_, B_);
-    const Status status = lqr_.computeGainUnchecked(A_, B_, Q_, R_, parameters_.horizon, step.gain);
-    if (status != Status::Ok) {
-      return status;
+    Eigen::Matrix<Scalar, 2, 6> gain;
+    if (!structuredGain(gain)) {
+      return Status::NotPositiveDefinite;
     }
+    if (!gain.allFinite()) {
+      return Status::InvalidInput;
+    }
+    step.gain = gain;
     StateVector x;
     x << zmp - zmp_demanded, velocity_(0), acceleration_(0), velocity_(1), acceleration_(1);
     step.jerk.noalias() = -step.gain * x;
@@ -164,12 +169,82 @@ class ZmpLqrBalancer {
   const Vector2& pairAcceleration() const noexcept { return acceleration_; }
 
  private:
+  using ErrorBlock = Eigen::Matrix<Scalar, 2, 4>;
+  using PairBlock = Eigen::Matrix<Scalar, 4, 4>;
+
+  // Products with the constant parts of the model: D = diag(J, J), J = [[1, ΔT], [0, 1]], and Bs = diag(b, b),
+  // b = (ΔT²/2, ΔT), the pair-rate rows of A and B.
+  template <typename Derived>
+  Eigen::Matrix<Scalar, Derived::RowsAtCompileTime, 4> timesD(const Eigen::MatrixBase<Derived>& x) const noexcept {
+    Eigen::Matrix<Scalar, Derived::RowsAtCompileTime, 4> y = x;
+    y.col(1) += parameters_.dt * x.col(0);
+    y.col(3) += parameters_.dt * x.col(2);
+    return y;
+  }
+  template <typename Derived>
+  Eigen::Matrix<Scalar, Derived::RowsAtCompileTime, 2> timesBs(const Eigen::MatrixBase<Derived>& x) const noexcept {
+    Eigen::Matrix<Scalar, Derived::RowsAtCompileTime, 2> y;
+    y.col(0) = b0_ * x.col(0) + b1_ * x.col(1);
+    y.col(1) = b0_ * x.col(2) + b1_ * x.col(3);
+    return y;
+  }
+
+  /// K from P_k by eqs. (15), (16) (the recursion of FiniteHorizonLqr, same convention), written out for
+  /// A = [[I, M], [0, D]], B = [[Be], [Bs]] with only M and Be changing from cycle to cycle.
+  bool structuredGain(Eigen::Matrix<Scalar, 2, 6>& gain) noexcept {
+    const ErrorBlock M = A_.template block<2, 4>(0, 2);
+    const Eigen::Matrix<Scalar, 2, 2> Be = B_.template topRows<2>();
+    StateMatrix& P = costToGo_;
+    P = Q_;
+    Eigen::Matrix<Scalar, 2, 6> L;  // BᵀPA
+    for (int step = 0;; ++step) {
+      const Eigen::Matrix<Scalar, 2, 2> Pee = P.template topLeftCorner<2, 2>();
+      const ErrorBlock Pes = P.template topRightCorner<2, 4>();
+      const PairBlock Pss = P.template bottomRightCorner<4, 4>();
+      // PB = [Ve; Vs], S = R + BᵀPB, BᵀPA = [Veᵀ, VeᵀM + VsᵀD].
+      Eigen::Matrix<Scalar, 2, 2> Ve = Pee * Be;
+      Ve += timesBs(Pes);
+      Eigen::Matrix<Scalar, 4, 2> Vs = Pes.transpose() * Be;
+      Vs += timesBs(Pss);
+      Eigen::Matrix<Scalar, 2, 2> S = R_ + Be.transpose() * Ve;
+      S.row(0) += b0_ * Vs.row(0) + b1_ * Vs.row(1);
+      S.row(1) += b0_ * Vs.row(2) + b1_ * Vs.row(3);
+      L.template leftCols<2>() = Ve.transpose();
+      L.template rightCols<4>() = Ve.transpose() * M + timesD(Vs.transpose());
+      const Scalar det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
+      if (!(S(0, 0) > Scalar(0) && det > Scalar(0))) {
+        return false;
+      }
+      Eigen::Matrix<Scalar, 2, 2> inverse;
+      inverse << S(1, 1), -S(0, 1), -S(1, 0), S(0, 0);
+      gain.noalias() = (inverse / det) * L;
+      if (step == parameters_.horizon) {
+        return true;
+      }
+      // AᵀPA = [[Pee, T], [Tᵀ, MᵀT + DᵀU]] with T = PeeM + PesD, U = PesᵀM + PssD.
+      ErrorBlock T = Pee * M;
+      T += timesD(Pes);
+      PairBlock U = Pes.transpose() * M;
+      U += timesD(Pss);
+      PairBlock lower = M.transpose() * T;
+      lower += timesD(U.transpose()).transpose();
+      P.template topLeftCorner<2, 2>() = Pee;
+      P.template topRightCorner<2, 4>() = T;
+      P.template bottomLeftCorner<4, 2>() = T.transpose();
+      P.template bottomRightCorner<4, 4>() = lower;
+      P.noalias() -= L.transpose() * gain;
+      P = Scalar(0.5) * (P + P.transpose()).eval() + Q_;
+    }
+  }
+
   ZmpLqrBalancerParameters<Scalar> parameters_;
   StateMatrix Q_;
   Eigen::Matrix<Scalar, 2, 2> R_;
   StateMatrix A_;
   InputMatrix B_;
-  FiniteHorizonLqr<Scalar, 6, 2> lqr_;
+  StateMatrix costToGo_;
+  Scalar b0_;
+  Scalar b1_;
   Vector2 angle_ = Vector2::Zero();
   Vector2 velocity_ = Vector2::Zero();
   Vector2 acceleration_ = Vector2::Zero();
