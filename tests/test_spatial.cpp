@@ -4,9 +4,13 @@
 #include "kickdyn/spatial/force.hpp"
 #include "kickdyn/spatial/inertia.hpp"
 #include "kickdyn/spatial/motion.hpp"
+#include "kickdyn/spatial/sin_cos.hpp"
 #include "kickdyn/spatial/transform.hpp"
 #include "support/approx.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 
 namespace {
@@ -119,4 +123,35 @@ TEMPLATE_TEST_CASE("rotationAbout matches Eigen's AngleAxis", "[spatial]", float
   const TestType angle = TestType(0.7);
   CHECK_THAT(kickdyn::rotationAbout(axis, angle),
              IsApprox(Eigen::AngleAxis<TestType>(angle, axis).toRotationMatrix(), kickdyn::test::epsilons<TestType>(20)));
+}
+
+TEST_CASE("sinCos in double agrees with the C library to about an ulp", "[spatial]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uniform(-40.0, 40.0);
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    double angle = uniform(rng);
+    if (i % 5 == 0) {
+      angle *= 1e-4;  // small angles
+    } else if (i % 5 == 1) {
+      angle = (i % 97 - 48) * 1.5707963267948966 + angle * 1e-12;  // next to multiples of π/2
+    }
+    double s = 0.0;
+    double c = 0.0;
+    kickdyn::sinCos(angle, s, c);
+    worst = std::max({worst, std::abs(s - std::sin(angle)), std::abs(c - std::cos(angle))});
+  }
+  CHECK(worst <= 2.3e-16);
+  for (double large : {1e6, -3e7, std::numeric_limits<double>::infinity()}) {
+    double s = 0.0;
+    double c = 0.0;
+    kickdyn::sinCos(large, s, c);
+    CHECK((s == std::sin(large) || (std::isnan(s) && std::isnan(std::sin(large)))));
+    CHECK((c == std::cos(large) || (std::isnan(c) && std::isnan(std::cos(large)))));
+  }
+  float sf = 0.0f;
+  float cf = 0.0f;
+  kickdyn::sinCos(0.5f, sf, cf);
+  CHECK(sf == std::sin(0.5f));
+  CHECK(cf == std::cos(0.5f));
 }

@@ -77,7 +77,7 @@ void zmpJacobianFromWrenchJacobian(const Eigen::Matrix<Scalar, 6, Eigen::Dynamic
 /// Returns Ok, or NoGroundContact (wrench and its derivatives valid, ZMP and its derivatives NaN), or an input error.
 // Wenk & Röfer 2014, eqs. (9), (10); kickdyn ZMP-derivative note, Sects. 3–5
 template <typename Scalar>
-Status computeZmpDerivatives(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+KICKDYN_FLATTEN Status computeZmpDerivatives(const Model<Scalar>& model, Workspace<Scalar>& workspace,
                              const detail::ConstVectorRef<Scalar>& q, const detail::ConstVectorRef<Scalar>& qd,
                              const detail::ConstVectorRef<Scalar>& qdd, const ZmpSettings<Scalar>& settings,
                              ZmpDerivatives<Scalar>& result) noexcept {

@@ -12,8 +12,17 @@
 #include "kickdyn/model/workspace.hpp"
 #include "kickdyn/spatial/force.hpp"
 #include "kickdyn/spatial/motion.hpp"
+#include "kickdyn/spatial/sin_cos.hpp"
 #include "kickdyn/spatial/transform.hpp"
 #include "kickdyn/status.hpp"
+
+/// Inline every call inside a hot pass (GCC, Clang): at -O2 their inliner otherwise leaves Eigen's small fixed-size
+/// kernels as calls, which costs more than the arithmetic.
+#if defined(__GNUC__) || defined(__clang__)
+#define KICKDYN_FLATTEN __attribute__((flatten))
+#else
+#define KICKDYN_FLATTEN
+#endif
 
 namespace kickdyn {
 
@@ -60,12 +69,10 @@ Status checkMotion(const Model<Scalar>& model, const ConstVectorRef<Scalar>& q, 
 /// Returns Σ f_i over all bodies (root included) for the Wrench and Derivatives levels.
 // Featherstone 2008, Table 5.1 (RNEA forward pass), in root coordinates; kickdyn ZMP-derivative note, Sect. 4
 template <PassLevel kLevel, typename Scalar>
-ForceVector<Scalar> forwardPass(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+KICKDYN_FLATTEN ForceVector<Scalar> forwardPass(const Model<Scalar>& model, Workspace<Scalar>& workspace,
                                 const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& qd,
                                 const ConstVectorRef<Scalar>& qdd,
                                 const MotionVector<Scalar>& base_acceleration) noexcept {
-  using std::cos;
-  using std::sin;
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
   constexpr bool kMotion = kLevel != PassLevel::Poses;
@@ -97,9 +104,17 @@ ForceVector<Scalar> forwardPass(const Model<Scalar>& model, Workspace<Scalar>& w
 
     const Scalar theta = body.multiplier * q(body.coordinate) + body.offset;
     workspace.theta(i) = theta;
-    const Matrix3 sole_R_joint = parent.sole_R_body * body.parent_R_joint;
-    const Scalar c = cos(theta);
-    const Scalar s = sin(theta);
+    Matrix3 sole_R_joint;
+    if (body.is_signed_permutation) {
+      for (int k = 0; k < 3; ++k) {
+        sole_R_joint.col(k) = body.permutation_sign[k] * parent.sole_R_body.col(body.permutation[k]);
+      }
+    } else {
+      sole_R_joint = parent.sole_R_body.lazyProduct(body.parent_R_joint);
+    }
+    Scalar s;
+    Scalar c;
+    sinCos(theta, s, c);
     state.sole_R_body.col(0) = c * sole_R_joint.col(0) + s * sole_R_joint.col(1);
     state.sole_R_body.col(1) = c * sole_R_joint.col(1) - s * sole_R_joint.col(0);
     state.sole_R_body.col(2) = sole_R_joint.col(2);
@@ -117,23 +132,47 @@ ForceVector<Scalar> forwardPass(const Model<Scalar>& model, Workspace<Scalar>& w
       state.velocity = parent.velocity + state.joint_axis * theta_dot;
       state.acceleration =
           parent.acceleration + state.joint_axis * theta_ddot + crossMotion(state.velocity, state.joint_axis) * theta_dot;
-      if constexpr (kWrench) {
+      if constexpr (kLevel == PassLevel::Wrench) {
+        // Newton–Euler about the body's COM c, cheaper than forming its root-frame inertia:
+        // f = m(c̈ − g), n_O = c × f + R(Ī ω̇_b + ω_b × Ī ω_b), with c̈ − g = a_O + ω̇×c + ω×(v_O + ω×c).
+        const Vector3 omega = state.velocity.template head<3>();
+        const Vector3 omega_dot = state.acceleration.template head<3>();
+        const Vector3 com = state.sole_p_body + state.sole_R_body * body.com;
+        const Vector3 com_velocity = state.velocity.template tail<3>() + omega.cross(com);
+        const Vector3 com_acceleration =
+            state.acceleration.template tail<3>() + omega_dot.cross(com) + omega.cross(com_velocity);
+        const Vector3 force = body.mass * com_acceleration;
+        const Vector3 omega_body = state.sole_R_body.transpose() * omega;
+        const Vector3 omega_dot_body = state.sole_R_body.transpose() * omega_dot;
+        const Vector3 spin = body.inertia_about_com * omega_body;
+        const Vector3 torque_body = body.inertia_about_com * omega_dot_body + omega_body.cross(spin);
+        total.template head<3>() += com.cross(force) + state.sole_R_body * torque_body;
+        total.template tail<3>() += force;
+      }
+      if constexpr (kDerivatives) {
         // World inertia from the body-frame COM form: c = p + R c_b, J = R Ī Rᵀ + m(|c|²·1 − c cᵀ).
         SpatialInertia<Scalar> inertia;
         const Vector3 com = state.sole_p_body + state.sole_R_body * body.com;
         inertia.mass = body.mass;
         inertia.first_moment = body.mass * com;
-        inertia.rotational.noalias() = state.sole_R_body * body.inertia_about_com * state.sole_R_body.transpose();
-        inertia.rotational += body.mass * (com.squaredNorm() * Matrix3::Identity() - com * com.transpose());
+        // Only the six independent entries of the symmetric J are computed.
+        const Matrix3 r_inertia = state.sole_R_body.lazyProduct(body.inertia_about_com);
+        const Scalar com_squared = com.squaredNorm();
+        for (int col = 0; col < 3; ++col) {
+          for (int row = col; row < 3; ++row) {
+            const Scalar value = r_inertia.row(row).dot(state.sole_R_body.row(col)) +
+                                 body.mass * ((row == col ? com_squared : Scalar(0)) - com(row) * com(col));
+            inertia.rotational(row, col) = value;
+            inertia.rotational(col, row) = value;
+          }
+        }
         const ForceVector<Scalar> momentum = inertia * state.velocity;
         const ForceVector<Scalar> wrench = inertia * state.acceleration + crossForce(state.velocity, momentum);
         total += wrench;
-        if constexpr (kDerivatives) {
-          state.subtree_inertia = inertia;
-          state.subtree_inertia_rate = inertia.rate(state.velocity);
-          state.subtree_momentum = momentum;
-          state.subtree_wrench = wrench;
-        }
+        state.subtree_inertia = inertia;
+        state.subtree_inertia_rate = inertia.rate(state.velocity);
+        state.subtree_momentum = momentum;
+        state.subtree_wrench = wrench;
       }
     }
   }

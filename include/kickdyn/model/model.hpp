@@ -58,6 +58,11 @@ struct JointBody {
   Eigen::Index parent = 0;                     ///< index of the parent body (< this body's index)
   Matrix3 parent_R_joint = Matrix3::Identity();  ///< joint frame (z = axis) in the parent body's frame
   Vector3 parent_p_joint = Vector3::Zero();    ///< joint origin in the parent body's frame [m]
+  /// When parent_R_joint is a signed permutation (an axis-aligned joint), its column k is
+  /// permutation_sign[k]·e_{permutation[k]}, so that the forward pass can skip a 3×3 product.
+  bool is_signed_permutation = false;
+  int permutation[3] = {0, 1, 2};
+  Scalar permutation_sign[3] = {Scalar(1), Scalar(1), Scalar(1)};
   Eigen::Index coordinate = 0;                 ///< index into q of the coordinate driving this joint
   Scalar multiplier = Scalar(1);               ///< θ = multiplier·q[coordinate] + offset
   Scalar offset = Scalar(0);                   ///< [rad]
@@ -156,9 +161,44 @@ class Model {
 
 namespace detail {
 
-/// A rotation taking e_z to the unit vector `axis`.
+/// A rotation taking e_z to the unit vector `axis`; an exact signed permutation for the coordinate axes ±e_k.
 inline Eigen::Matrix3d rotationFromZTo(const Eigen::Vector3d& axis) {
+  for (int k = 0; k < 3; ++k) {
+    for (double sign : {1.0, -1.0}) {
+      if ((axis - sign * Eigen::Vector3d::Unit(k)).cwiseAbs().maxCoeff() < 1e-12) {
+        // Columns (x, y, z) with z = sign·e_k and x × y = z: a cyclic or sign-flipped choice of the other two axes.
+        Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+        const int first = sign > 0 ? (k + 1) % 3 : (k + 2) % 3;
+        const int second = sign > 0 ? (k + 2) % 3 : (k + 1) % 3;
+        c(first, 0) = 1.0;
+        c(second, 1) = 1.0;
+        c(k, 2) = sign;
+        return c;
+      }
+    }
+  }
   return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+}
+
+/// If `r` is a signed permutation (one ±1 per column, zeros elsewhere, to 1e-14), column k of r is
+/// sign[k]·e_{index[k]}; returns false otherwise.
+inline bool signedPermutation(const Eigen::Matrix3d& r, int index[3], double sign[3]) {
+  for (int k = 0; k < 3; ++k) {
+    int found = -1;
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(std::abs(r(i, k)) - 1.0) < 1e-14) {
+        found = i;
+      } else if (std::abs(r(i, k)) > 1e-14) {
+        return false;
+      }
+    }
+    if (found < 0) {
+      return false;
+    }
+    index[k] = found;
+    sign[k] = r(found, k) > 0 ? 1.0 : -1.0;
+  }
+  return true;
 }
 
 }  // namespace detail
@@ -285,7 +325,20 @@ Model<Scalar>::Model(const RobotDescription& description, const std::string& roo
     JointBody<Scalar> body;
     body.joint_name = entry.body.joint_name;
     body.parent = entry.body.parent;
-    body.parent_R_joint = entry.body.parent_R_joint.template cast<Scalar>();
+    int index[3];
+    double sign[3];
+    Eigen::Matrix3d parent_R_joint = entry.body.parent_R_joint;
+    if (detail::signedPermutation(parent_R_joint, index, sign)) {
+      // Snap the rounding noise (< 1e-14) so that the matrix and its permutation form agree exactly.
+      parent_R_joint.setZero();
+      body.is_signed_permutation = true;
+      for (int k = 0; k < 3; ++k) {
+        parent_R_joint(index[k], k) = sign[k];
+        body.permutation[k] = index[k];
+        body.permutation_sign[k] = static_cast<Scalar>(sign[k]);
+      }
+    }
+    body.parent_R_joint = parent_R_joint.template cast<Scalar>();
     body.parent_p_joint = entry.body.parent_p_joint.template cast<Scalar>();
     body.coordinate = entry.body.coordinate;
     body.multiplier = static_cast<Scalar>(entry.body.multiplier);

@@ -73,9 +73,19 @@ struct SpatialInertia {
     SpatialInertia result;
     result.mass = Scalar(0);
     result.first_moment = w.cross(first_moment) + mass * v;
-    const Matrix3 wJ = skew(w) * rotational;
-    result.rotational = wJ + wJ.transpose() + Scalar(2) * first_moment.dot(v) * Matrix3::Identity() -
-                        v * first_moment.transpose() - first_moment * v.transpose();
+    Matrix3 w_cross_j;
+    for (int k = 0; k < 3; ++k) {
+      w_cross_j.col(k) = w.cross(rotational.col(k));
+    }
+    const Scalar two_h_dot_v = Scalar(2) * first_moment.dot(v);
+    for (int col = 0; col < 3; ++col) {
+      for (int row = col; row < 3; ++row) {
+        const Scalar value = w_cross_j(row, col) + w_cross_j(col, row) - v(row) * first_moment(col) -
+                             first_moment(row) * v(col) + (row == col ? two_h_dot_v : Scalar(0));
+        result.rotational(row, col) = value;
+        result.rotational(col, row) = value;
+      }
+    }
     return result;
   }
 
