@@ -251,8 +251,9 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
 }
 
 /// The largest v′ ≤ v whose whole curve is within reach (Wenk & Röfer 2014, eq. (7), corrected): reachability is
-/// checked exactly (farthestPoint); if v fails, v is lowered geometrically towards the timing limit until a
-/// reachable speed is found, and the boundary between that speed and the last unreachable one is located by the
+/// checked exactly (farthestPoint); if v fails, v is lowered towards the timing limit (quarter steps, or aimed past
+/// the secant root of the last two unreachable speeds) until a reachable speed is found, and the boundary between
+/// that speed and the last unreachable one is located by the
 /// Illinois variant of regula falsi on excess(v) = max‖B − hip‖² − d_max², recomputing the maximum every time,
 /// until v is known to 1e-10 relative (4 ulps in float) or the curve touches the reach to 1e-12·d_max². The answer is always a speed whose curve was checked reachable.
 template <typename Scalar>

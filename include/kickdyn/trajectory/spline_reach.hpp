@@ -5,7 +5,8 @@
 /// On each span the squared distance f(s) = ‖B(s) − c‖² is a degree-6 polynomial in the span parameter s ∈ [0, 1].
 /// Its maximum is at an end or at a sign change of f′ (degree 5). Those are isolated without sampling: between two
 /// consecutive sign changes of f″ the polynomial f′ is monotone, so it has at most one root there, found by
-/// bisection-safeguarded Newton; the sign changes of f″ come the same way from f‴, and so on down to a line.
+/// bisection-safeguarded Newton; the sign changes of f″ come the same way from f‴, and so on down to a quadratic.
+/// When the Bernstein coefficients of f′ change sign only once, that single root is solved for directly.
 /// A span whose Bernstein coefficients of f (an upper bound, Farin 2002, convex-hull property) do not exceed the
 /// best value found so far is skipped. Lengths in the spline's unit (m), times in s.
 #pragma once
