@@ -169,7 +169,7 @@ TEMPLATE_TEST_CASE("speed search: reachable after reduction, and v' is the large
 TEST_CASE("exact farthest point equals dense sampling on random splines", "[kick]") {
   std::mt19937 random(11);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int trial = 0; trial < 200; ++trial) {
+  for (int trial = 0; trial < 1000; ++trial) {
     Eigen::Matrix<double, 6, 1> times;
     Eigen::Matrix<double, 3, 6> points;
     double t = 0;

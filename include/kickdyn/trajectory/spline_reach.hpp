@@ -140,12 +140,12 @@ int signChangesInUnitInterval(const Scalar* coefficients, int degree, Scalar* ro
   return count;
 }
 
-/// Where a polynomial of degree 4 or 5 falls through zero in (0, 1), decided from its Bernstein coefficients:
+/// Where a polynomial of degree 3 to 5 falls through zero in (0, 1), decided from its Bernstein coefficients:
 /// their sign changes bound its roots, and exactly one sign change means exactly one root (Farin 2002, variation
 /// diminishing). Returns 1 (root written), 0 (no + to − change) or −1 (undecided: several roots possible).
 template <typename Scalar>
 int singleFallingRoot(const Scalar* coefficients, int degree, Scalar& root) noexcept {
-  // C(k, j)/C(n, j) for n = 4 and n = 5 (Bernstein from power basis).
+  // C(k, j)/C(n, j) for n = 3, 4, 5 (Bernstein from power basis).
   static constexpr double kWeights4[5][5] = {
       {1, 0, 0, 0, 0}, {1, 1.0 / 4, 0, 0, 0}, {1, 2.0 / 4, 1.0 / 6, 0, 0}, {1, 3.0 / 4, 3.0 / 6, 1.0 / 4, 0},
       {1, 1, 1, 1, 1}};
@@ -155,7 +155,8 @@ int singleFallingRoot(const Scalar* coefficients, int degree, Scalar& root) noex
                                              {1, 3.0 / 5, 3.0 / 10, 1.0 / 10, 0, 0},
                                              {1, 4.0 / 5, 6.0 / 10, 4.0 / 10, 1.0 / 5, 0},
                                              {1, 1, 1, 1, 1, 1}};
-  if (degree != 4 && degree != 5) {
+  static constexpr double kWeights3[4][4] = {{1, 0, 0, 0}, {1, 1.0 / 3, 0, 0}, {1, 2.0 / 3, 1.0 / 3, 0}, {1, 1, 1, 1}};
+  if (degree < 3 || degree > 5) {
     return -1;
   }
   int variations = 0;
@@ -165,7 +166,8 @@ int singleFallingRoot(const Scalar* coefficients, int degree, Scalar& root) noex
   for (int k = 1; k <= degree; ++k) {
     Scalar bernstein = coefficients[0];
     for (int j = 1; j <= k; ++j) {
-      bernstein += static_cast<Scalar>(degree == 4 ? kWeights4[k][j] : kWeights5[k][j]) * coefficients[j];
+      const double weight = degree == 3 ? kWeights3[k][j] : (degree == 4 ? kWeights4[k][j] : kWeights5[k][j]);
+      bernstein += static_cast<Scalar>(weight) * coefficients[j];
     }
     variations += (bernstein < Scalar(0)) != (previous < Scalar(0)) ? 1 : 0;
     previous = bernstein;
@@ -245,10 +247,39 @@ FarthestPoint<Scalar> farthestPoint(const ClampedCubicBSpline<Scalar, Dim, NumPo
     for (int k = 0; k < 6; ++k) {
       slope_coefficients[k] = static_cast<Scalar>(k + 1) * f[k + 1];
     }
-    // A span starting at rest has f′(0) = 0 exactly: divide that root out (f′ = s·g) before looking inside.
-    const bool at_rest = slope_coefficients[0] == Scalar(0);
-    const Scalar* inner = at_rest ? slope_coefficients + 1 : slope_coefficients;
-    const int inner_degree = at_rest ? 4 : 5;
+    // A span that starts or ends at rest has f′ = 0 there (up to round-off): divide those roots out, f′ = s·g or
+    // (1 − s)·g, so that they can neither hide nor fake a sign change inside.
+    using std::abs;
+    Scalar inner[6];
+    int inner_degree = 5;
+    Scalar scale(0);
+    for (int k = 0; k < 6; ++k) {
+      inner[k] = slope_coefficients[k];
+      scale += abs(inner[k]);
+    }
+    const Scalar negligible = Scalar(64) * Eigen::NumTraits<Scalar>::epsilon() * scale;
+    if (abs(inner[0]) <= negligible) {
+      for (int k = 0; k < inner_degree; ++k) {
+        inner[k] = inner[k + 1];
+      }
+      --inner_degree;
+    }
+    Scalar at_end(0);
+    for (int k = 0; k <= inner_degree; ++k) {
+      at_end += inner[k];
+    }
+    if (abs(at_end) <= negligible && inner_degree > 1) {
+      // Synthetic division by (s − 1), negated: p(s) = (1 − s)·g(s) + p(1).
+      Scalar quotient[6];
+      quotient[inner_degree - 1] = inner[inner_degree];
+      for (int k = inner_degree - 1; k >= 1; --k) {
+        quotient[k - 1] = inner[k] + quotient[k];
+      }
+      --inner_degree;
+      for (int k = 0; k <= inner_degree; ++k) {
+        inner[k] = -quotient[k];
+      }
+    }
     Scalar critical[6];
     int count = 0;
     const int single = detail::singleFallingRoot(inner, inner_degree, critical[0]);
