@@ -136,8 +136,8 @@ void plot(const std::string& path, const std::vector<std::vector<double>>& rows)
   }
   std::fprintf(gp, "set terminal pngcairo size 900,500 font ',11'\nset output '%s'\n", path.c_str());
   std::fprintf(gp,
-               "set title 'Cart-table preview control: ZMP in y (Wenk & Roefer 2014, Fig. 4 right)'\n"
-               "set xlabel 't [s]'\nset ylabel 'y'\nset grid\nset key bottom right\n$d << EOD\n");
+               "set title 'Cart-table preview control: ZMP in y (Wenk and Roefer 2014, Fig. 4 right)'\n"
+               "set xlabel 't [s]'\nset ylabel 'y [m]'\nset grid\nset key bottom right\n$d << EOD\n");
   for (const auto& row : rows) {
     std::fprintf(gp, "%.17g %.17g %.17g %.17g\n", row[0], row[2], row[4], row[6]);
   }
