@@ -16,6 +16,7 @@
 #endif
 
 #include <algorithm>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -237,7 +238,9 @@ BENCHMARK(BM_Kdl_NaoZmpDerivativesCentralDifferences)->ComputeStatistics("max", 
 int main(int argc, char** argv) {
 #ifdef KICKDYN_BENCH_HAS_KDL
   benchmark::AddCustomContext("kdl", "orocos_kdl TreeIdSolver_RNE (BM_Kdl_* cases)");
-  benchmark::AddCustomContext("kdl_max_wrench_difference", std::to_string(kdlAgreement()));
+  char agreement[32];
+  std::snprintf(agreement, sizeof agreement, "%.3g N or N m", kdlAgreement());
+  benchmark::AddCustomContext("kdl_max_wrench_difference", agreement);
 #else
   benchmark::AddCustomContext("kdl", "not found at configure time: BM_Kdl_* cases skipped");
 #endif
