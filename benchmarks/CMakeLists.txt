@@ -22,3 +22,5 @@ else()
 endif()
 # --- bench_control (balance control) ---
 kickdyn_add_benchmark(bench_control bench_control.cpp)
+# --- bench_kinematics (engine issue) ---
+kickdyn_add_benchmark(bench_kinematics bench_kinematics.cpp)
