@@ -35,3 +35,7 @@
 #include "kickdyn/control/zmp_lqr_balancer.hpp"
 #include "kickdyn/control/cart_table_model.hpp"
 #include "kickdyn/control/preview_controller.hpp"
+// @kinematics
+#include "kickdyn/kinematics/nao_leg_ik.hpp"
+#include "kickdyn/kinematics/com_jacobian.hpp"
+#include "kickdyn/kinematics/com_ik.hpp"
