@@ -35,7 +35,7 @@ class CenterOfMassJacobian {
 };
 
 /// ∂c/∂q from the poses of the last forward kinematics (zero for a massless robot).
-// docs/kinematics.md, eq. (K5) (subtree-mass COM Jacobian)
+// kickdyn kinematics note, eq. (K5)
 template <typename Scalar>
 void centerOfMassJacobian(const Model<Scalar>& model, const Workspace<Scalar>& workspace,
                           CenterOfMassJacobian<Scalar>& jacobian) noexcept {
