@@ -232,8 +232,12 @@ TEMPLATE_TEST_CASE("every bad request gets its named status, never a NaN curve",
   REQUIRE(trajectory.build(geometry, request<Scalar>(0.15, -0.1, 0, 0.9, 1.0)) == Status::Ok);
   const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
   const Scalar inf = std::numeric_limits<Scalar>::infinity();
+  const auto kept_points = trajectory.referencePoints();
+  const auto kept_control = trajectory.spline().controlPoints();
   auto expect = [&](const KickRequest<Scalar>& r, Status status) {
     CHECK(trajectory.build(geometry, r) == status);
+    CHECK(trajectory.referencePoints() == kept_points);
+    CHECK(trajectory.spline().controlPoints() == kept_control);
     CHECK(trajectory.status() == status);
     CHECK(std::string(trajectory.message()).size() > 3);
     for (int k = 0; k <= 20; ++k) {

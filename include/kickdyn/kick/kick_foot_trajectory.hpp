@@ -5,7 +5,7 @@
 /// Frame: the support-foot sole frame (x forward, y left, z up), SI units; the curve is the path of the kick-foot
 /// sole origin, the foot's orientation stays that of the support foot. Contact point and contour are in the
 /// kick-foot sole frame. build() and evaluate() are noexcept and allocate nothing; a refused request leaves a
-/// named Status and a message, never a NaN curve (the previous curve is kept).
+/// named Status and a message, never a NaN curve: the curve and its accessors keep the last successful build.
 #pragma once
 
 #include "kickdyn/config.hpp"
@@ -228,6 +228,13 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
     }
   }
 
+  // The search reads these members; on a refusal they go back to the last built curve's.
+  const ReferencePoints previous_points = reference_points_;
+  const Vector3 previous_hip = kick_hip_;
+  const Scalar previous_reach = max_reach_;
+  const CentripetalTimingParameters<Scalar> previous_timing = timing_;
+  const Scalar previous_duration = duration_;
+  const Scalar previous_requested_speed = requested_speed_;
   reference_points_ = points;
   kick_hip_ = geometry.kick_hip;
   max_reach_ = geometry.max_reach;
@@ -236,6 +243,12 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
   requested_speed_ = request.speed;
   const Status speed_status = searchSpeed(request.speed);
   if (speed_status != Status::Ok) {
+    reference_points_ = previous_points;
+    kick_hip_ = previous_hip;
+    max_reach_ = previous_reach;
+    timing_ = previous_timing;
+    duration_ = previous_duration;
+    requested_speed_ = previous_requested_speed;
     return speed_status;
   }
   kick_foot_ = request.kick_foot;
@@ -253,9 +266,10 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
 /// The largest v′ ≤ v whose whole curve is within reach (Wenk & Röfer 2014, eq. (7), corrected): reachability is
 /// checked exactly (farthestPoint); if v fails, v is lowered towards the timing limit (quarter steps, or aimed past
 /// the secant root of the last two unreachable speeds) until a reachable speed is found, and the boundary between
-/// that speed and the last unreachable one is located by the
-/// Illinois variant of regula falsi on excess(v) = max‖B − hip‖² − d_max², recomputing the maximum every time,
-/// until v is known to 1e-10 relative (4 ulps in float) or the curve touches the reach to 1e-12·d_max². The answer is always a speed whose curve was checked reachable.
+/// that speed and the last unreachable one is located by the Illinois variant of regula falsi on
+/// excess(v) = max‖B − hip‖² − d_max², recomputing the maximum every time, until v is known to 1e-10 relative
+/// (4 ulps in float) or the curve touches the reach to 1e-12·d_max². The answer is always a speed whose curve was
+/// checked reachable.
 template <typename Scalar>
 Status KickFootTrajectory<Scalar>::searchSpeed(Scalar requested) noexcept {
   using std::abs;
@@ -269,8 +283,9 @@ Status KickFootTrajectory<Scalar>::searchSpeed(Scalar requested) noexcept {
   if (first != Status::Ok) {
     return refuse(first, "reference points too close together");
   }
-  requested_spline_ = candidate;
+  const Spline requested_curve = candidate;
   if (!(excess_high > Scalar(0))) {
+    requested_spline_ = requested_curve;
     spline_ = candidate;
     farthest_ = farthest;
     speed_ = requested;
@@ -360,6 +375,7 @@ Status KickFootTrajectory<Scalar>::searchSpeed(Scalar requested) noexcept {
       kept_side = 1;
     }
   }
+  requested_spline_ = requested_curve;
   spline_ = low_spline;
   farthest_ = low_farthest;
   speed_ = v_low;
