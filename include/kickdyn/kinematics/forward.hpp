@@ -55,13 +55,12 @@ Status checkMotion(const Model<Scalar>& model, const ConstVectorRef<Scalar>& q, 
       qdd.size() != model.numCoordinates()) {
     return Status::DimensionMismatch;
   }
-  for (const auto* values : {&q, &qd, &qdd}) {
-    const Status status = checkCoordinates(model, *values);
-    if (status != Status::Ok) {
-      return status;
-    }
+  // One pass without early exits: the per-cycle inputs are normally finite, and a branch per value costs more.
+  bool finite = true;
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    finite = finite & isFinite(q(i)) & isFinite(qd(i)) & isFinite(qdd(i));
   }
-  return Status::Ok;
+  return finite ? Status::Ok : Status::InvalidInput;
 }
 
 /// One pass from the root to the leaves. v_0 = 0, a_0 = base_acceleration (−g for the dynamics, 0 for kinematics);
@@ -106,9 +105,9 @@ KICKDYN_FLATTEN ForceVector<Scalar> forwardPass(const Model<Scalar>& model, Work
     workspace.theta(i) = theta;
     Matrix3 sole_R_joint;
     if (body.is_signed_permutation) {
-      for (int k = 0; k < 3; ++k) {
-        sole_R_joint.col(k) = body.permutation_sign[k] * parent.sole_R_body.col(body.permutation[k]);
-      }
+      sole_R_joint.col(0) = body.permutation_sign[0] * parent.sole_R_body.col(body.permutation[0]);
+      sole_R_joint.col(1) = body.permutation_sign[1] * parent.sole_R_body.col(body.permutation[1]);
+      sole_R_joint.col(2) = body.permutation_sign[2] * parent.sole_R_body.col(body.permutation[2]);
     } else {
       sole_R_joint = parent.sole_R_body.lazyProduct(body.parent_R_joint);
     }
@@ -155,17 +154,15 @@ KICKDYN_FLATTEN ForceVector<Scalar> forwardPass(const Model<Scalar>& model, Work
         const Vector3 com = state.sole_p_body + state.sole_R_body * body.com;
         inertia.mass = body.mass;
         inertia.first_moment = body.mass * com;
-        // Only the six independent entries of the symmetric J are computed.
+        // Only the six independent entries of the symmetric J are computed, written out: GCC -O2 does not unroll
+        // the triangular loop, and its counters and indexing cost more than the arithmetic.
         const Matrix3 r_inertia = state.sole_R_body.lazyProduct(body.inertia_about_com);
-        const Scalar com_squared = com.squaredNorm();
-        for (int col = 0; col < 3; ++col) {
-          for (int row = col; row < 3; ++row) {
-            const Scalar value = r_inertia.row(row).dot(state.sole_R_body.row(col)) +
-                                 body.mass * ((row == col ? com_squared : Scalar(0)) - com(row) * com(col));
-            inertia.rotational(row, col) = value;
-            inertia.rotational(col, row) = value;
-          }
-        }
+        const Matrix3& r = state.sole_R_body;
+        const Vector3& mass_com = inertia.first_moment;
+        const Scalar m_com_squared = mass_com.dot(com);
+        auto entry = [&](int row, int col) { return r_inertia.row(row).dot(r.row(col)) - mass_com(row) * com(col); };
+        setSymmetric(inertia.rotational, entry(0, 0) + m_com_squared, entry(1, 0), entry(2, 0),
+                     entry(1, 1) + m_com_squared, entry(2, 1), entry(2, 2) + m_com_squared);
         const ForceVector<Scalar> momentum = inertia * state.velocity;
         const ForceVector<Scalar> wrench = inertia * state.acceleration + crossForce(state.velocity, momentum);
         total += wrench;

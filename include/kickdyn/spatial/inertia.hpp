@@ -11,6 +11,24 @@
 
 namespace kickdyn {
 
+namespace detail {
+/// m = [[a00, a10, a20], [a10, a11, a21], [a20, a21, a22]].
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE void setSymmetric(Eigen::Matrix<Scalar, 3, 3>& m, const Scalar& a00, const Scalar& a10,
+                                      const Scalar& a20, const Scalar& a11, const Scalar& a21,
+                                      const Scalar& a22) noexcept {
+  m(0, 0) = a00;
+  m(1, 0) = a10;
+  m(2, 0) = a20;
+  m(0, 1) = a10;
+  m(1, 1) = a11;
+  m(2, 1) = a21;
+  m(0, 2) = a20;
+  m(1, 2) = a21;
+  m(2, 2) = a22;
+}
+}  // namespace detail
+
 /// Invariant: `rotational` is symmetric. A zero-mass value with nonzero h and J is allowed: it represents an inertia
 /// rate İ (whose mass part is 0), see rate().
 template <typename Scalar>
@@ -78,14 +96,12 @@ struct SpatialInertia {
       w_cross_j.col(k) = w.cross(rotational.col(k));
     }
     const Scalar two_h_dot_v = Scalar(2) * first_moment.dot(v);
-    for (int col = 0; col < 3; ++col) {
-      for (int row = col; row < 3; ++row) {
-        const Scalar value = w_cross_j(row, col) + w_cross_j(col, row) - v(row) * first_moment(col) -
-                             first_moment(row) * v(col) + (row == col ? two_h_dot_v : Scalar(0));
-        result.rotational(row, col) = value;
-        result.rotational(col, row) = value;
-      }
-    }
+    // The six independent entries, written out (GCC -O2 leaves a triangular loop rolled).
+    auto entry = [&](int row, int col) {
+      return w_cross_j(row, col) + w_cross_j(col, row) - v(row) * first_moment(col) - first_moment(row) * v(col);
+    };
+    detail::setSymmetric(result.rotational, entry(0, 0) + two_h_dot_v, entry(1, 0), entry(2, 0), entry(1, 1) + two_h_dot_v,
+                 entry(2, 1), entry(2, 2) + two_h_dot_v);
     return result;
   }
 
