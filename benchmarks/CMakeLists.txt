@@ -24,3 +24,4 @@ endif()
 kickdyn_add_benchmark(bench_control bench_control.cpp)
 # --- bench_kinematics (engine issue) ---
 kickdyn_add_benchmark(bench_kinematics bench_kinematics.cpp)
+# --- bench_kick_cycle (engine issue) ---

@@ -39,3 +39,10 @@
 #include "kickdyn/kinematics/nao_leg_ik.hpp"
 #include "kickdyn/kinematics/com_jacobian.hpp"
 #include "kickdyn/kinematics/com_ik.hpp"
+// @engine
+#include "kickdyn/engine/kick_strength.hpp"
+#include "kickdyn/engine/support_polygon.hpp"
+#include "kickdyn/engine/engine_config.hpp"
+#include "kickdyn/engine/kick_engine.hpp"
+#include "kickdyn/engine/simulated_plant.hpp"
+#include "kickdyn/engine/kick_run.hpp"

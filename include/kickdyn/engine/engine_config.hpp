@@ -1,0 +1,108 @@
+/// @file engine_config.hpp
+/// Configuration, per-cycle input/output and telemetry of the kick engine (kick_engine.hpp).
+///
+/// Frames and units: everything in the support-foot sole frame (x forward, y left, z up), SI units, angles in rad
+/// in the order of the engine's model coordinates (KickEngine::model().coordinateNames()).
+#pragma once
+
+#include "kickdyn/config.hpp"
+#include "kickdyn/control/preview_controller.hpp"
+#include "kickdyn/control/zmp_lqr_balancer.hpp"
+#include "kickdyn/engine/kick_strength.hpp"
+#include "kickdyn/kick/kick_geometry.hpp"
+#include "kickdyn/kick/kick_request.hpp"
+#include "kickdyn/robots/nao.hpp"
+#include "kickdyn/robots/nao_kick_geometry.hpp"
+
+namespace kickdyn {
+
+/// Which balancer keeps the ZMP on its demand.
+enum class BalancerKind {
+  Lqr,      ///< Wenk & Röfer 2014, Sect. 3.2: LQR on the support-leg joint pairs around a static COM plan
+  Preview,  ///< Sect. 3.3: cart-table preview controller, the COM reached by the COM IK
+};
+
+/// The engine's phases (docs/engine.md).
+enum class KickPhase {
+  Idle,       ///< before start(): the stance is held
+  ShiftZmp,   ///< the demanded ZMP moves from between the feet into the support sole
+  Kick,       ///< the kick foot follows its trajectory, the ZMP is held
+  ReturnZmp,  ///< both feet down, the demanded ZMP moves back
+  Done,       ///< the kick is over, the stance is held
+  Abort,      ///< balance lost or IK failed: moving to the safe stance
+};
+
+inline const char* kickPhaseName(KickPhase phase) noexcept {
+  switch (phase) {
+    case KickPhase::Idle: return "idle";
+    case KickPhase::ShiftZmp: return "shift_zmp";
+    case KickPhase::Kick: return "kick";
+    case KickPhase::ReturnZmp: return "return_zmp";
+    case KickPhase::Done: return "done";
+    case KickPhase::Abort: return "abort";
+  }
+  return "unknown";
+}
+
+template <typename Scalar>
+struct KickEngineConfig {
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+
+  nao::Version version = nao::Version::V5;  ///< sets the cycle (10 / 12 ms) and the command delay (3 cycles)
+  BalancerKind balancer = BalancerKind::Preview;
+  KickFoot kick_foot = KickFoot::Right;      ///< the other foot supports; fixed per engine
+  /// Right-foot description, mirrored for the left foot (nao::kickGeometry()).
+  KickGeometry<Scalar> geometry = nao::kickGeometry<Scalar>();
+  /// Target ZMP in the support sole for a LEFT support foot [m] (Wenk, BH13: (30, −3) mm); mirrored in y.
+  Vector2 target_zmp = Vector2(Scalar(0.030), Scalar(-0.003));
+  Scalar shift_duration = Scalar(1.0);   ///< ZMP into the sole [s]
+  Scalar return_duration = Scalar(1.0);  ///< ZMP back between the feet [s]
+  Scalar settle_duration = Scalar(0.5);  ///< hold after the return before Done [s]
+  Scalar max_kick_duration = Scalar(3);  ///< longest T accepted by start() (sizes the ZMP plan) [s]
+  int preview_steps = 50;                ///< N of the preview controller (Wenk: 50 frames)
+  bool preview_uses_measured_zmp = false;  ///< Sect. 3.3 variant: the estimated ZMP in the error sum
+  PreviewParameters<Scalar> preview;     ///< dt, com_height and preview_steps are overwritten from the stance
+  ZmpLqrBalancerParameters<Scalar> lqr;  ///< dt is overwritten from the version
+  int ik_iterations = 3;                 ///< bound on the COM-IK steps per cycle (warm-started)
+  Scalar offset_filter_gain = Scalar(0.2);  ///< low-pass gain on measured − delayed command (0..1]
+  Scalar abort_margin = Scalar(0.01);    ///< ZMP this far outside the support polygon counts as lost [m]
+  int abort_cycles = 3;                  ///< ... for this many consecutive cycles
+  Scalar max_joint_deviation = Scalar(0.35);  ///< |measured − delayed command| beyond this: estimate diverged [rad]
+  Scalar max_kick_foot_error = Scalar(0.01);  ///< kick foot this far from its demand (IK clamped): Unreachable [m]
+  Scalar max_gyro_rate = Scalar(2.0);    ///< torso angular speed beyond this: falling [rad/s]
+  Scalar abort_duration = Scalar(0.5);   ///< time to reach the safe stance after an abort [s]
+  Scalar sensor_limit_margin = Scalar(0.2);  ///< joint angles this far beyond their limits are rejected [rad]
+  BallModel<Scalar> ball;
+};
+
+/// One cycle's sensor values. Create with KickEngine::makeSensorInput() (sized for the model).
+template <typename Scalar>
+struct SensorInput {
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> joint_angles;  ///< measured angles [rad], model order
+  Eigen::Matrix<Scalar, 3, 1> gyro = Eigen::Matrix<Scalar, 3, 1>::Zero();  ///< torso angular velocity [rad/s]
+};
+
+/// One cycle's joint commands. Create with KickEngine::makeCommands().
+template <typename Scalar>
+struct JointCommands {
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> angles;  ///< target angles [rad], model order
+};
+
+/// What the engine did in the last cycle, for logs and plots.
+template <typename Scalar>
+struct KickTelemetry {
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  KickPhase phase = KickPhase::Idle;
+  Scalar time = Scalar(0);                    ///< since start() [s]
+  Vector2 demanded_zmp = Vector2::Zero();     ///< p_d [m]
+  Vector2 estimated_zmp = Vector2::Zero();    ///< ZMP of the estimated joint motion [m]
+  Vector2 demanded_com = Vector2::Zero();     ///< the balancer's COM demand [m]
+  Vector3 commanded_com = Vector3::Zero();    ///< COM of the commanded angles [m]
+  Vector3 demanded_kick_foot = Vector3::Zero();  ///< kick-sole origin demanded [m]
+  Scalar support_margin = Scalar(0);          ///< signed distance of the estimated ZMP inside the polygon [m]
+  Status ik_status = Status::Ok;
+  Status balancer_status = Status::Ok;
+};
+
+}  // namespace kickdyn

@@ -1,0 +1,507 @@
+/// @file kick_engine.hpp
+/// The NAO kick engine of Wenk & Röfer 2014, Sect. 3: ZMP shifted into the support sole, kick foot moved along its
+/// online trajectory while a balancer (LQR, Sect. 3.2, or preview control, Sect. 3.3) keeps the ZMP on its demand,
+/// ZMP shifted back; an abort path to a safe stance when balance is lost.
+///
+/// Frames and units: the model is rooted at the support sole (`l_sole` for a right kick, `r_sole` for a left kick),
+/// whose frame is the world; SI units; joint vectors in the model's coordinate order (MimicHandling::Coupled: one
+/// HipYawPitch coordinate). Construction may throw std::invalid_argument; start() and update() are noexcept, allocate
+/// nothing and take bounded time (fixed iteration bounds, buffers sized at construction).
+///
+/// Joint-motion estimate used for the ZMP (docs/engine.md): the commanded angles delayed by the command delay, their
+/// velocity and acceleration by backward differences, plus a low-pass filtered offset measured − delayed command.
+#pragma once
+
+#include "kickdyn/config.hpp"
+#include "kickdyn/control/preview_controller.hpp"
+#include "kickdyn/control/support_leg_zmp_derivatives.hpp"
+#include "kickdyn/control/zmp_lqr_balancer.hpp"
+#include "kickdyn/dynamics/zmp.hpp"
+#include "kickdyn/dynamics/zmp_derivatives.hpp"
+#include "kickdyn/engine/engine_config.hpp"
+#include "kickdyn/engine/kick_strength.hpp"
+#include "kickdyn/engine/support_polygon.hpp"
+#include "kickdyn/kick/kick_foot_trajectory.hpp"
+#include "kickdyn/kinematics/com.hpp"
+#include "kickdyn/kinematics/com_ik.hpp"
+#include "kickdyn/kinematics/forward.hpp"
+#include "kickdyn/model/model.hpp"
+#include "kickdyn/model/workspace.hpp"
+#include "kickdyn/robots/nao.hpp"
+#include "kickdyn/robots/nao_feet.hpp"
+#include "kickdyn/status.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace kickdyn {
+
+template <typename Scalar>
+class KickEngine {
+ public:
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Polygon = SupportPolygon<Scalar>;
+
+  /// Throws std::invalid_argument naming the bad value.
+  explicit KickEngine(const KickEngineConfig<Scalar>& config)
+      : config_(validated(config)),
+        description_(nao::description(config.version)),
+        model_(description_, config.kick_foot == KickFoot::Right ? "l_sole" : "r_sole"),
+        workspace_(model_),
+        geometry_(config.geometry.forFoot(config.kick_foot)),
+        dt_(static_cast<Scalar>(nao::timing(config.version).motion_cycle)),
+        delay_(nao::timing(config.version).command_delay_cycles),
+        ik_(description_, model_, ikSettings(config)),
+        preview_(previewParameters(config, dt_, Scalar(0.2))),
+        lqr_(lqrParameters(config, dt_)),
+        derivatives_(model_) {
+    const Eigen::Index n = model_.numCoordinates();
+    stance_ = VectorX::Zero(n);
+    lower_ = VectorX::Zero(n);
+    upper_ = VectorX::Zero(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const JointDescription* joint = description_.findJoint(model_.coordinateName(i));
+      lower_(i) = joint != nullptr ? static_cast<Scalar>(joint->lower) : Scalar(-EIGEN_PI);
+      upper_(i) = joint != nullptr ? static_cast<Scalar>(joint->upper) : Scalar(EIGEN_PI);
+    }
+    // Kick stance: both legs bent alike so that the hips are geometry.support_hip.z above the soles, feet flat and
+    // parallel, a hip distance apart (the trajectory's start), arms down at the sides, torso upright.
+    const Scalar leg_drop = geometry_.support_hip.z() - static_cast<Scalar>(nao::dimensions::foot_height);
+    const Scalar bend = std::acos(std::min(Scalar(1), leg_drop / static_cast<Scalar>(nao::dimensions::thigh_length +
+                                                                                       nao::dimensions::tibia_length)));
+    for (const char* side : {"L", "R"}) {
+      const std::string s(side);
+      set(stance_, s + "HipPitch", -bend);
+      set(stance_, s + "KneePitch", Scalar(2) * bend);
+      set(stance_, s + "AnklePitch", -bend);
+      set(stance_, s + "ShoulderPitch", Scalar(1.4));
+      set(stance_, s + "ShoulderRoll", s == "L" ? Scalar(0.2) : Scalar(-0.2));
+    }
+    computeForwardKinematics(model_, workspace_, stance_);
+    stance_com_ = centerOfMass(model_, workspace_);
+    kick_sole_link_ = model_.requireLink(config.kick_foot == KickFoot::Right ? "r_sole" : "l_sole");
+    torso_link_ = model_.requireLink("torso");
+    preview_ = PreviewController<Scalar>(previewParameters(config, dt_, stance_com_.z()));
+
+    const nao::Side support_side = config.kick_foot == KickFoot::Right ? nao::Side::Left : nao::Side::Right;
+    const nao::Side kick_side = support_side == nao::Side::Left ? nao::Side::Right : nao::Side::Left;
+    const auto support_outline = nao::soleOutline<Scalar>(support_side);
+    const auto kick_outline = nao::soleOutline<Scalar>(kick_side);
+    std::array<Vector2, 2 * nao::sole_outline_size> both;
+    for (std::size_t i = 0; i < nao::sole_outline_size; ++i) {
+      both[i] = support_outline[i];
+      both[nao::sole_outline_size + i] = kick_outline[i] + geometry_.start.template head<2>();
+    }
+    single_support_ = Polygon::convexHull(support_outline);
+    double_support_ = Polygon::convexHull(both);
+
+    const std::string prefix = support_side == nao::Side::Left ? "L" : "R";
+    columns_.hip_pitch = require(prefix + "HipPitch");
+    columns_.ankle_pitch = require(prefix + "AnklePitch");
+    columns_.hip_roll = require(prefix + "HipRoll");
+    columns_.ankle_roll = require(prefix + "AnkleRoll");
+
+    target_zmp_ = config.target_zmp;
+    if (support_side == nao::Side::Right) {
+      target_zmp_.y() = -target_zmp_.y();
+    }
+    const Eigen::Index plan_cycles =
+        cyclesOf(config.shift_duration + config.max_kick_duration + config.return_duration + config.settle_duration) +
+        2;
+    plan_.setZero(2, plan_cycles);
+    ring_.setZero(n, delay_ + 3);
+    offset_ = VectorX::Zero(n);
+    nominal_ = stance_;
+    command_ = stance_;
+    abort_from_ = stance_;
+    estimate_q_ = stance_;
+    estimate_qd_ = VectorX::Zero(n);
+    estimate_qdd_ = VectorX::Zero(n);
+    resetToStance();
+  }
+
+  // ---- configuration-time helpers -------------------------------------------------------------------------------
+  SensorInput<Scalar> makeSensorInput() const {
+    SensorInput<Scalar> input;
+    input.joint_angles = stance_;
+    return input;
+  }
+  JointCommands<Scalar> makeCommands() const {
+    JointCommands<Scalar> commands;
+    commands.angles = stance_;
+    return commands;
+  }
+
+  // ---- per-kick -------------------------------------------------------------------------------------------------
+  /// Builds the kick-foot trajectory and the ZMP plan. The request's kick foot must be the engine's. Statuses: those
+  /// of KickFootTrajectory::build(), DurationTooShort/InvalidInput for a T beyond max_kick_duration or a foot that
+  /// does not fit; then nothing changes. The engine must be idle, done or aborted-and-settled.
+  Status start(const KickRequest<Scalar>& request) noexcept {
+    if (request.kick_foot != config_.kick_foot || !(request.duration <= config_.max_kick_duration)) {
+      return Status::InvalidInput;
+    }
+    const Status status = trajectory_.build(config_.geometry, request);
+    if (status != Status::Ok) {
+      return status;
+    }
+    kick_duration_ = trajectory_.duration();
+    buildPlan();
+    resetToStance();
+    phase_ = KickPhase::ShiftZmp;
+    cycle_ = 0;
+    return Status::Ok;
+  }
+
+  /// start() with the foot speed from a desired ball distance or speed (kick_strength.hpp); request.speed is
+  /// replaced, and the trajectory caps it at the reach limit (trajectory().speed()).
+  Status start(KickRequest<Scalar> request, const KickStrength<Scalar>& strength) noexcept {
+    Scalar speed = Scalar(0);
+    const Status status = footSpeedForStrength(config_.ball, strength, speed);
+    if (status != Status::Ok) {
+      return status;
+    }
+    request.speed = speed;
+    return start(request);
+  }
+
+  // ---- per-cycle ------------------------------------------------------------------------------------------------
+  /// One motion cycle. Returns Ok, SensorRejected (input ignored, the estimate holds, commands still valid),
+  /// BalanceLost / Unreachable (sticky: the engine moves to the safe stance and stays aborted until the next
+  /// start()). The commands are always finite and within the joint limits.
+  Status update(const SensorInput<Scalar>& input, JointCommands<Scalar>& commands) noexcept {
+    const Eigen::Index n = model_.numCoordinates();
+    if (commands.angles.size() != n) {
+      return Status::DimensionMismatch;
+    }
+    const bool accepted = acceptable(input);
+    estimate(input, accepted);
+    Status status = accepted ? Status::Ok : Status::SensorRejected;
+
+    telemetry_.time = static_cast<Scalar>(cycle_) * dt_;
+    if (phase_ == KickPhase::Abort) {
+      abortStep();
+    } else if (phase_ != KickPhase::Idle) {
+      const Status control = controlStep(accepted ? input.gyro : Vector3::Zero());
+      if (control != Status::Ok) {
+        abort(control);
+        abortStep();
+      }
+    }
+    if (phase_ == KickPhase::Abort) {
+      status = abort_status_;
+    }
+    telemetry_.phase = phase_;
+    command_ = command_.cwiseMax(lower_).cwiseMin(upper_);
+    pushCommand(command_);
+    commands.angles = command_;
+    ++cycle_;
+    return status;
+  }
+
+  // ---- state ----------------------------------------------------------------------------------------------------
+  KickPhase phase() const noexcept { return phase_; }
+  const KickTelemetry<Scalar>& telemetry() const noexcept { return telemetry_; }
+  const KickFootTrajectory<Scalar>& trajectory() const noexcept { return trajectory_; }
+  const Model<Scalar>& model() const noexcept { return model_; }
+  const RobotDescription& description() const noexcept { return description_; }
+  const KickEngineConfig<Scalar>& config() const noexcept { return config_; }
+  const VectorX& stance() const noexcept { return stance_; }
+  const Vector3& stanceCom() const noexcept { return stance_com_; }
+  const Polygon& singleSupportPolygon() const noexcept { return single_support_; }
+  const Polygon& doubleSupportPolygon() const noexcept { return double_support_; }
+  /// The polygon the ZMP must stay in during `phase` (the support sole while the kick foot is up).
+  const Polygon& supportPolygon(KickPhase phase) const noexcept {
+    return phase == KickPhase::Kick ? single_support_ : double_support_;
+  }
+  Scalar cycleTime() const noexcept { return dt_; }
+  int commandDelay() const noexcept { return delay_; }
+  Eigen::Index kickLinkIndex() const noexcept { return kick_sole_link_; }
+  Eigen::Index torsoLinkIndex() const noexcept { return torso_link_; }
+  Scalar shiftDuration() const noexcept { return config_.shift_duration; }
+  Scalar kickDuration() const noexcept { return kick_duration_; }
+  /// Shift + kick + return + settle [s].
+  Scalar totalDuration() const noexcept {
+    return config_.shift_duration + kick_duration_ + config_.return_duration + config_.settle_duration;
+  }
+  /// The demanded ZMP of cycle k (held at the last value past the plan).
+  Vector2 demandedZmp(Eigen::Index k) const noexcept { return plan_.col(std::min(k, plan_length_ - 1)); }
+  /// The phase at time t [s] since start() of an undisturbed kick.
+  KickPhase phaseAt(Scalar t) const noexcept {
+    if (t < config_.shift_duration) return KickPhase::ShiftZmp;
+    if (t < config_.shift_duration + kick_duration_) return KickPhase::Kick;
+    if (t < config_.shift_duration + kick_duration_ + config_.return_duration) return KickPhase::ReturnZmp;
+    return KickPhase::Done;
+  }
+
+ private:
+  static const KickEngineConfig<Scalar>& validated(const KickEngineConfig<Scalar>& c) {
+    auto positive = [](Scalar v) { return std::isfinite(static_cast<double>(v)) && v > Scalar(0); };
+    std::string problem;
+    if (!positive(c.shift_duration)) problem = "shift_duration must be positive";
+    else if (!positive(c.return_duration)) problem = "return_duration must be positive";
+    else if (!(c.settle_duration >= Scalar(0))) problem = "settle_duration must be >= 0";
+    else if (!positive(c.max_kick_duration) || c.max_kick_duration > Scalar(10)) problem = "max_kick_duration must be in (0, 10] s";
+    else if (c.preview_steps < 1 || c.preview_steps > 1000) problem = "preview_steps must be in [1, 1000]";
+    else if (c.ik_iterations < 1 || c.ik_iterations > 50) problem = "ik_iterations must be in [1, 50]";
+    else if (!(c.offset_filter_gain > Scalar(0) && c.offset_filter_gain <= Scalar(1))) problem = "offset_filter_gain must be in (0, 1]";
+    else if (!(c.abort_margin >= Scalar(0))) problem = "abort_margin must be >= 0";
+    else if (c.abort_cycles < 1) problem = "abort_cycles must be >= 1";
+    else if (!positive(c.max_joint_deviation)) problem = "max_joint_deviation must be positive";
+    else if (!positive(c.max_gyro_rate)) problem = "max_gyro_rate must be positive";
+    else if (!positive(c.abort_duration)) problem = "abort_duration must be positive";
+    else if (!(c.sensor_limit_margin >= Scalar(0))) problem = "sensor_limit_margin must be >= 0";
+    else if (!c.ball.valid()) problem = "the ball model needs positive masses, diameter, deceleration, e in [0, 1]";
+    else if (!c.target_zmp.allFinite()) problem = "target_zmp must be finite";
+    else if (!c.geometry.plausible()) problem = "the kick geometry is implausible";
+    if (!problem.empty()) {
+      throw std::invalid_argument("KickEngine: " + problem);
+    }
+    return c;
+  }
+  static nao::ComIkSettings<Scalar> ikSettings(const KickEngineConfig<Scalar>& c) {
+    nao::ComIkSettings<Scalar> settings;
+    settings.max_iterations = c.ik_iterations;
+    return settings;
+  }
+  static PreviewParameters<Scalar> previewParameters(const KickEngineConfig<Scalar>& c, Scalar dt, Scalar height) {
+    PreviewParameters<Scalar> p = c.preview;
+    p.dt = dt;
+    p.com_height = height;
+    p.preview_steps = c.preview_steps;
+    return p;
+  }
+  static ZmpLqrBalancerParameters<Scalar> lqrParameters(const KickEngineConfig<Scalar>& c, Scalar dt) {
+    ZmpLqrBalancerParameters<Scalar> p = c.lqr;
+    p.dt = dt;
+    return p;
+  }
+  Eigen::Index require(const std::string& joint) const {
+    const auto index = model_.coordinateIndex(joint);
+    if (!index) {
+      throw std::invalid_argument("KickEngine: the model has no joint '" + joint + "'");
+    }
+    return *index;
+  }
+  void set(VectorX& q, const std::string& joint, Scalar value) const { q(require(joint)) = value; }
+  Eigen::Index cyclesOf(Scalar seconds) const noexcept {
+    return static_cast<Eigen::Index>(std::ceil(static_cast<double>(seconds / dt_)));
+  }
+
+  /// The demanded ZMP: from the stance's COM (between the feet) into the sole, held, back (Wenk & Röfer 2014,
+  /// Sect. 3: ZMP moved into the support sole before the kick), with cosine blends.
+  void buildPlan() noexcept {
+    const Vector2 home = stance_com_.template head<2>();
+    const Scalar ts = config_.shift_duration;
+    const Scalar tk = ts + kick_duration_;
+    const Scalar tr = tk + config_.return_duration;
+    plan_length_ = std::min<Eigen::Index>(plan_.cols(), cyclesOf(tr + config_.settle_duration) + 1);
+    for (Eigen::Index k = 0; k < plan_.cols(); ++k) {
+      const Scalar t = static_cast<Scalar>(k) * dt_;
+      Scalar s = Scalar(0);
+      if (t < ts) {
+        s = blend(t / ts);
+      } else if (t < tk) {
+        s = Scalar(1);
+      } else if (t < tr) {
+        s = Scalar(1) - blend((t - tk) / config_.return_duration);
+      }
+      plan_.col(k) = home + s * (target_zmp_ - home);
+    }
+  }
+  static Scalar blend(Scalar x) noexcept {
+    return (Scalar(1) - std::cos(Scalar(EIGEN_PI) * x)) / Scalar(2);
+  }
+
+  void resetToStance() noexcept {
+    for (Eigen::Index c = 0; c < ring_.cols(); ++c) {
+      ring_.col(c) = stance_;
+    }
+    ring_head_ = 0;
+    offset_.setZero();
+    nominal_ = stance_;
+    command_ = stance_;
+    preview_.reset(stance_com_.template head<2>());
+    lqr_.reset();
+    outside_count_ = 0;
+    abort_status_ = Status::Ok;
+    telemetry_ = KickTelemetry<Scalar>();
+    estimate_q_ = stance_;
+    estimate_qd_.setZero();
+    estimate_qdd_.setZero();
+  }
+
+  bool acceptable(const SensorInput<Scalar>& input) const noexcept {
+    if (input.joint_angles.size() != model_.numCoordinates() || !input.joint_angles.allFinite() ||
+        !input.gyro.allFinite()) {
+      return false;
+    }
+    const Scalar margin = config_.sensor_limit_margin;
+    if ((input.joint_angles.array() < lower_.array() - margin).any() ||
+        (input.joint_angles.array() > upper_.array() + margin).any()) {
+      return false;
+    }
+    return input.gyro.norm() < Scalar(8.7);  // the NAO gyro's range, about 500°/s
+  }
+
+  /// Column of the command sent `age` cycles ago (age 0 = the last one sent).
+  auto sent(int age) const noexcept {
+    const Eigen::Index columns = ring_.cols();
+    return ring_.col(((ring_head_ - age) % columns + columns) % columns);
+  }
+  void pushCommand(const VectorX& q) noexcept {
+    ring_head_ = (ring_head_ + 1) % ring_.cols();
+    ring_.col(ring_head_) = q;
+  }
+
+  /// Delayed command + filtered offset; rates by backward differences of the delayed commands.
+  void estimate(const SensorInput<Scalar>& input, bool accepted) noexcept {
+    const int d = delay_ > 0 ? delay_ - 1 : 0;  // the command sent d+1 cycles before this measurement
+    if (accepted) {
+      offset_ += config_.offset_filter_gain * (input.joint_angles - sent(d) - offset_);
+    }
+    estimate_q_ = sent(d) + offset_;
+    estimate_qd_ = (sent(d) - sent(d + 1)) / dt_;
+    estimate_qdd_ = (sent(d) - Scalar(2) * sent(d + 1) + sent(d + 2)) / (dt_ * dt_);
+    deviation_ = accepted ? (input.joint_angles - sent(d)).cwiseAbs().maxCoeff() : Scalar(0);
+  }
+
+  Status controlStep(const Vector3& gyro) noexcept {
+    const Scalar t = telemetry_.time;
+    phase_ = phaseAt(t);
+    const Eigen::Index k = std::min<Eigen::Index>(cycle_, plan_length_ - 1);
+    telemetry_.demanded_zmp = plan_.col(k);
+
+    ZmpSettings<Scalar> zmp_settings;
+    GroundWrench<Scalar> wrench;
+    Vector2 zmp;
+    if (computeZmp(model_, workspace_, estimate_q_, estimate_qd_, estimate_qdd_, zmp_settings, wrench, zmp) !=
+        Status::Ok) {
+      return Status::BalanceLost;
+    }
+    telemetry_.estimated_zmp = zmp;
+    telemetry_.support_margin = supportPolygon(phase_).signedDistance(zmp);
+    outside_count_ = telemetry_.support_margin < -config_.abort_margin ? outside_count_ + 1 : 0;
+    if (outside_count_ >= config_.abort_cycles || deviation_ > config_.max_joint_deviation ||
+        gyro.norm() > config_.max_gyro_rate) {
+      return Status::BalanceLost;
+    }
+
+    // The balancer's COM demand.
+    Vector2 com_demand = telemetry_.demanded_zmp;
+    if (config_.balancer == BalancerKind::Preview) {
+      PreviewStep<Scalar> step;
+      const Status status = config_.preview_uses_measured_zmp
+                                ? preview_.update(plan_.leftCols(plan_length_), k, zmp, step)
+                                : preview_.update(plan_.leftCols(plan_length_), k, step);
+      telemetry_.balancer_status = status;
+      if (status != Status::Ok) {
+        return Status::BalanceLost;
+      }
+      com_demand = preview_.com();
+    }
+    telemetry_.demanded_com = com_demand;
+
+    // The kick foot: on its trajectory while kicking, at the start pose otherwise.
+    Vector3 position = geometry_.start;
+    if (phase_ == KickPhase::Kick) {
+      Vector3 velocity, acceleration;
+      trajectory_.evaluate(t - config_.shift_duration, position, velocity, acceleration);
+    }
+    telemetry_.demanded_kick_foot = position;
+
+    nao::ComIkDemand<Scalar> demand;
+    demand.com << com_demand, stance_com_.z();
+    demand.sole_X_kick_sole.rotation.setIdentity();
+    demand.sole_X_kick_sole.translation = position;
+    nao::ComIkResult<Scalar> result;
+    const Status ik = ik_.solve(model_, workspace_, demand, nominal_, result);
+    telemetry_.ik_status = ik;
+    // Unreachable with the kick foot still within tolerance (a joint held at its limit) is accepted.
+    if (ik == Status::InvalidInput || ik == Status::DimensionMismatch ||
+        (ik == Status::Unreachable && !(result.kick_position_error <= config_.max_kick_foot_error))) {
+      return Status::Unreachable;
+    }
+    telemetry_.commanded_com = centerOfMass(model_, workspace_);
+    command_ = nominal_;
+
+    if (config_.balancer == BalancerKind::Lqr) {
+      if (computeZmpDerivatives(model_, workspace_, estimate_q_, estimate_qd_, estimate_qdd_, zmp_settings,
+                                derivatives_) != Status::Ok) {
+        return Status::BalanceLost;
+      }
+      SupportLegZmpDerivatives<Scalar> leg;
+      if (extractSupportLegZmpDerivatives<Scalar>(derivatives_.dzmp_dq, derivatives_.dzmp_dqd,
+                                                  derivatives_.dzmp_dqdd, columns_, leg) != Status::Ok) {
+        return Status::BalanceLost;
+      }
+      ZmpLqrBalancerStep<Scalar> step;
+      const Status status = lqr_.update(leg, zmp, telemetry_.demanded_zmp, step);
+      telemetry_.balancer_status = status;
+      if (status != Status::Ok) {
+        return Status::BalanceLost;
+      }
+      command_(columns_.hip_pitch) += step.hip_pitch_offset;
+      command_(columns_.ankle_pitch) += step.ankle_pitch_offset;
+      command_(columns_.hip_roll) += step.hip_roll_offset;
+      command_(columns_.ankle_roll) += step.ankle_roll_offset;
+    }
+    if (!command_.allFinite()) {
+      return Status::BalanceLost;
+    }
+    return Status::Ok;
+  }
+
+  void abort(Status reason) noexcept {
+    phase_ = KickPhase::Abort;
+    abort_status_ = reason;
+    abort_from_ = sent(0);  // the last finite command
+    abort_cycle_ = cycle_;
+  }
+  /// Joint-space blend from the last command to the stance (both feet down, torso over the feet).
+  void abortStep() noexcept {
+    const Scalar elapsed = static_cast<Scalar>(cycle_ - abort_cycle_ + 1) * dt_;
+    const Scalar s = blend(std::min(Scalar(1), elapsed / config_.abort_duration));
+    command_ = abort_from_ + s * (stance_ - abort_from_);
+  }
+
+  KickEngineConfig<Scalar> config_;
+  RobotDescription description_;
+  Model<Scalar> model_;
+  Workspace<Scalar> workspace_;
+  KickGeometry<Scalar> geometry_;
+  Scalar dt_;
+  int delay_;
+  nao::ComIk<Scalar> ik_;
+  PreviewController<Scalar> preview_;
+  ZmpLqrBalancer<Scalar> lqr_;
+  ZmpDerivatives<Scalar> derivatives_;
+  SupportLegJointColumns columns_;
+  KickFootTrajectory<Scalar> trajectory_;
+  Polygon single_support_;
+  Polygon double_support_;
+  Vector2 target_zmp_ = Vector2::Zero();
+  Vector3 stance_com_ = Vector3::Zero();
+  Eigen::Index kick_sole_link_ = 0;
+  Eigen::Index torso_link_ = 0;
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic> plan_;
+  Eigen::Index plan_length_ = 1;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> ring_;
+  Eigen::Index ring_head_ = 0;
+  VectorX stance_, lower_, upper_, offset_, nominal_, command_, abort_from_;
+  VectorX estimate_q_, estimate_qd_, estimate_qdd_;
+  Scalar deviation_ = Scalar(0);
+  Scalar kick_duration_ = Scalar(0);
+  KickPhase phase_ = KickPhase::Idle;
+  Status abort_status_ = Status::Ok;
+  Eigen::Index cycle_ = 0;
+  Eigen::Index abort_cycle_ = 0;
+  int outside_count_ = 0;
+  KickTelemetry<Scalar> telemetry_;
+};
+
+}  // namespace kickdyn

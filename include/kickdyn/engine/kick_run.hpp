@@ -1,0 +1,152 @@
+/// @file kick_run.hpp
+/// Runs one started kick of a KickEngine on the SimulatedPlant until the engine is done (or has settled after an
+/// abort) and measures it: ZMP tracking, support margin, kick-foot tracking, ball-contact speed. Shared by the
+/// nao_kick demo, the engine tests and the benchmark set-up. Not real-time code (it logs into vectors).
+///
+/// Frames and units: the engine's support-sole frame, SI units.
+#pragma once
+
+#include "kickdyn/config.hpp"
+#include "kickdyn/engine/kick_engine.hpp"
+#include "kickdyn/engine/simulated_plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace kickdyn {
+
+template <typename Scalar>
+struct KickRunSummary {
+  Status status = Status::Ok;     ///< Ok, or the engine's abort reason
+  bool aborted = false;
+  long cycles = 0;
+  double duration = 0;            ///< cycles · Δt [s]
+  double max_zmp_error = 0;       ///< max |estimated − demanded ZMP| while kicking or shifting [m]
+  double rms_zmp_error = 0;       ///< RMS of the same [m]
+  double max_true_zmp_error = 0;  ///< max |true − demanded ZMP| (plant's ZMP) [m]
+  double min_support_margin = std::numeric_limits<double>::infinity();  ///< estimated ZMP inside the polygon [m]
+  double min_true_support_margin = std::numeric_limits<double>::infinity();  ///< true ZMP inside the polygon [m]
+  double max_foot_error = 0;      ///< max |true kick foot − its demand `delay` cycles earlier| while kicking [m]
+  double ball_contact_speed = 0;  ///< true kick-foot speed when it reaches the ball's contact position [m/s]
+  double demanded_contact_speed = 0;  ///< trajectory().speed() [m/s]
+  double ball_speed = 0;          ///< ball speed after the impact by the engine's ball model [m/s]
+  bool contact = false;           ///< the foot reached the ball's contact position
+  double settle_time = -1;        ///< after the kick phase: time until |true ZMP error| stays below 5 mm [s]
+  long sensor_rejections = 0;
+};
+
+/// Time series of one run (one row per cycle, columns as `header`).
+template <typename Scalar>
+struct KickRunLog {
+  std::string header;
+  std::vector<std::vector<double>> rows;
+};
+
+/// Optional corruption of the sensor values, for the tests: called with the cycle and the input before update().
+template <typename Scalar>
+using SensorTamper = void (*)(long cycle, SensorInput<Scalar>& input);
+
+/// Runs the started `engine` on a plant seeded with `seed`; logs into `log` if not null.
+template <typename Scalar>
+KickRunSummary<Scalar> runKick(KickEngine<Scalar>& engine, unsigned seed, KickRunLog<Scalar>* log = nullptr,
+                               SensorTamper<Scalar> tamper = nullptr) {
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  const Model<Scalar>& model = engine.model();
+  SimulatedPlant<Scalar> plant(model, engine.stance(), engine.cycleTime(), engine.commandDelay(),
+                               engine.torsoLinkIndex(), engine.kickLinkIndex(), seed);
+  SensorInput<Scalar> input = engine.makeSensorInput();
+  JointCommands<Scalar> commands = engine.makeCommands();
+  KickRunSummary<Scalar> summary;
+  const double dt = static_cast<double>(engine.cycleTime());
+  const int delay = engine.commandDelay();
+  std::vector<Vector3> demanded_feet(static_cast<std::size_t>(delay), engine.stance().template head<3>() * Scalar(0));
+  std::vector<KickPhase> demanded_phases(static_cast<std::size_t>(delay), KickPhase::ShiftZmp);
+  const auto& trajectory = engine.trajectory();
+  const Vector2 ball_reference = trajectory.ballReference();
+  const Vector2 direction = trajectory.direction();
+  summary.demanded_contact_speed = static_cast<double>(trajectory.speed());
+  if (log != nullptr) {
+    log->header = "t,phase,zmp_d_x,zmp_d_y,zmp_est_x,zmp_est_y,zmp_true_x,zmp_true_y,com_d_x,com_d_y,com_x,com_y,"
+                  "com_z,foot_d_x,foot_d_y,foot_d_z,foot_x,foot_y,foot_z,support_margin";
+    for (const auto& name : model.coordinateNames()) log->header += ",cmd_" + name;
+    log->rows.clear();
+  }
+  const long max_cycles =
+      static_cast<long>(std::ceil(static_cast<double>(engine.totalDuration()) / dt)) + 5;
+  double squared_error_sum = 0;
+  long error_samples = 0;
+  double last_large_error_time = 0;
+  const double kick_end = static_cast<double>(engine.shiftDuration() + engine.kickDuration());
+  long abort_cycles = 0;
+  for (long k = 0; k < max_cycles; ++k) {
+    plant.sense(input);
+    if (tamper != nullptr) tamper(k, input);
+    const Status status = engine.update(input, commands);
+    plant.step(commands);
+    const KickTelemetry<Scalar>& tm = engine.telemetry();
+    ++summary.cycles;
+    if (status == Status::SensorRejected) ++summary.sensor_rejections;
+    if (status == Status::BalanceLost || status == Status::Unreachable) {
+      summary.status = status;
+      summary.aborted = true;
+    }
+    const double t = static_cast<double>(tm.time);
+    if (tm.phase != KickPhase::Abort) {
+      const double error = static_cast<double>((tm.estimated_zmp - tm.demanded_zmp).norm());
+      summary.max_zmp_error = std::max(summary.max_zmp_error, error);
+      squared_error_sum += error * error;
+      ++error_samples;
+      summary.min_support_margin = std::min(summary.min_support_margin, static_cast<double>(tm.support_margin));
+      const Vector2 true_zmp = plant.zmp();
+      const double true_error = static_cast<double>((true_zmp - tm.demanded_zmp).norm());
+      summary.max_true_zmp_error = std::max(summary.max_true_zmp_error, true_error);
+      if (true_error > 0.005 || !std::isfinite(true_error)) last_large_error_time = t;
+      // The plant's joints show the command of cycle k − delay + 1; judge the true ZMP in that cycle's polygon.
+      const KickPhase lagged_phase = demanded_phases[static_cast<std::size_t>((k + 1) % delay)];
+      summary.min_true_support_margin = std::min(
+          summary.min_true_support_margin, static_cast<double>(engine.supportPolygon(lagged_phase).signedDistance(true_zmp)));
+      const std::size_t slot = static_cast<std::size_t>(k % delay);
+      const Vector3 lagged_demand = demanded_feet[static_cast<std::size_t>((k + 1) % delay)];
+      if (lagged_phase == KickPhase::Kick) {
+        summary.max_foot_error =
+            std::max(summary.max_foot_error, static_cast<double>((plant.kickFootPosition() - lagged_demand).norm()));
+        const Vector2 foot = plant.kickFootPosition().template head<2>();
+        if (!summary.contact && (foot - ball_reference).dot(direction) >= Scalar(0)) {
+          summary.contact = true;
+          summary.ball_contact_speed = static_cast<double>(plant.kickFootVelocity().norm());
+        }
+      }
+      demanded_feet[slot] = tm.demanded_kick_foot;
+      demanded_phases[slot] = tm.phase;
+    }
+    if (log != nullptr) {
+      std::vector<double> row = {t,
+                                 static_cast<double>(static_cast<int>(tm.phase)),
+                                 double(tm.demanded_zmp.x()), double(tm.demanded_zmp.y()),
+                                 double(tm.estimated_zmp.x()), double(tm.estimated_zmp.y()),
+                                 double(plant.zmp().x()), double(plant.zmp().y()),
+                                 double(tm.demanded_com.x()), double(tm.demanded_com.y()),
+                                 double(tm.commanded_com.x()), double(tm.commanded_com.y()),
+                                 double(tm.commanded_com.z()),
+                                 double(tm.demanded_kick_foot.x()), double(tm.demanded_kick_foot.y()),
+                                 double(tm.demanded_kick_foot.z()),
+                                 double(plant.kickFootPosition().x()), double(plant.kickFootPosition().y()),
+                                 double(plant.kickFootPosition().z()), double(tm.support_margin)};
+      for (Eigen::Index i = 0; i < commands.angles.size(); ++i) row.push_back(double(commands.angles(i)));
+      log->rows.push_back(row);
+    }
+    if (engine.phase() == KickPhase::Done) break;
+    if (engine.phase() == KickPhase::Abort && static_cast<double>(++abort_cycles) * dt > static_cast<double>(engine.config().abort_duration) + 0.1) break;
+  }
+  summary.duration = static_cast<double>(summary.cycles) * dt;
+  summary.rms_zmp_error = error_samples > 0 ? std::sqrt(squared_error_sum / static_cast<double>(error_samples)) : 0.0;
+  summary.settle_time = std::max(0.0, last_large_error_time - kick_end);
+  summary.ball_speed = static_cast<double>(engine.config().ball.ballSpeedFromFootSpeed(Scalar(summary.ball_contact_speed)));
+  return summary;
+}
+
+}  // namespace kickdyn
