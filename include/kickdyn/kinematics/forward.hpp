@@ -55,12 +55,13 @@ Status checkMotion(const Model<Scalar>& model, const ConstVectorRef<Scalar>& q, 
       qdd.size() != model.numCoordinates()) {
     return Status::DimensionMismatch;
   }
-  // One pass without early exits: the per-cycle inputs are normally finite, and a branch per value costs more.
-  bool finite = true;
+  // One loop over the three inputs instead of three passes.
   for (Eigen::Index i = 0; i < q.size(); ++i) {
-    finite = finite & isFinite(q(i)) & isFinite(qd(i)) & isFinite(qdd(i));
+    if (!(isFinite(q(i)) && isFinite(qd(i)) && isFinite(qdd(i)))) {
+      return Status::InvalidInput;
+    }
   }
-  return finite ? Status::Ok : Status::InvalidInput;
+  return Status::Ok;
 }
 
 /// One pass from the root to the leaves. v_0 = 0, a_0 = base_acceleration (−g for the dynamics, 0 for kinematics);
