@@ -75,10 +75,8 @@ void BM_FarthestPoint(benchmark::State& state) {
   }
 }
 
-// state.range(0): 0 = feasible at the requested speed (no search), 1 = speed reduced (search).
-void BM_KickTrajectoryBuild(benchmark::State& state) {
+void buildRepeatedly(benchmark::State& state, const kickdyn::KickRequest<double>& kick) {
   const auto geometry = kickdyn::nao::kickGeometry<double>();
-  const auto kick = state.range(0) == 0 ? request(-0.1, 0, 1.0) : request(-0.1, -10, 2.5);
   kickdyn::KickFootTrajectory<double> trajectory;
   for (auto _ : state) {
     benchmark::DoNotOptimize(trajectory.build(geometry, kick));
@@ -86,6 +84,12 @@ void BM_KickTrajectoryBuild(benchmark::State& state) {
   }
   state.counters["reduced"] = trajectory.speedReduced() ? 1 : 0;
 }
+
+// The full build including the speed search: the requested 2.5 m/s is out of reach and is lowered.
+void BM_KickTrajectoryBuild(benchmark::State& state) { buildRepeatedly(state, request(-0.1, -10, 2.5)); }
+
+// The requested speed is feasible: no search.
+void BM_KickTrajectoryBuildNoSearch(benchmark::State& state) { buildRepeatedly(state, request(-0.1, 0, 1.0)); }
 
 void BM_KickTrajectoryBuildFloat(benchmark::State& state) {
   const auto geometry = kickdyn::nao::kickGeometry<float>();
@@ -106,7 +110,8 @@ BENCHMARK(BM_SplineConstruction)->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_SplineEvaluate)->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_EigenSplineEvaluate)->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_FarthestPoint)->ComputeStatistics("max", maxOf);
-BENCHMARK(BM_KickTrajectoryBuild)->Arg(0)->Arg(1)->ComputeStatistics("max", maxOf);
+BENCHMARK(BM_KickTrajectoryBuild)->ComputeStatistics("max", maxOf);
+BENCHMARK(BM_KickTrajectoryBuildNoSearch)->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_KickTrajectoryBuildFloat)->ComputeStatistics("max", maxOf);
 
 BENCHMARK_MAIN();

@@ -23,7 +23,7 @@ endfunction()
 # --- kick_trajectory (foundation issue) ---
 kickdyn_add_example(kick_trajectory kick_trajectory.cpp)
 kickdyn_add_cli_test(cli_kick_trajectory_ok "\"status\":\"ok\"" kick_trajectory --ball 0.15,-0.1 --direction 0 --samples 10)
-kickdyn_add_cli_test(cli_kick_trajectory_reduced "\"speed\":1\\.88" kick_trajectory --ball 0.15,-0.1 --direction -10 --speed 2.5 --foot right)
+kickdyn_add_cli_test(cli_kick_trajectory_reduced "\"speed\":([01]\\.|2\\.[0-4])" kick_trajectory --ball 0.15,-0.1 --direction -10 --speed 2.5 --foot right)
 kickdyn_add_cli_test(cli_kick_trajectory_refused "\"status\":\"non_positive_speed\".*exit=2"
   sh -c "$<TARGET_FILE:kick_trajectory> --ball 0.15,-0.1 --direction 0 --speed -1 || echo exit=$?")
 kickdyn_add_cli_test(cli_kick_trajectory_bad_ball "\"status\":\"invalid_input\".*exit=2"

@@ -52,4 +52,5 @@ kickdyn_add_test(test_zmp_lqr_balancer_nao test_zmp_lqr_balancer_nao.cpp)
 kickdyn_add_test(test_nao_leg_ik test_nao_leg_ik.cpp)
 kickdyn_add_test(test_com_ik test_com_ik.cpp)
 kickdyn_add_test(test_kinematics_allocation test_kinematics_allocation.cpp)
+# --- estimation (engine issue) ---
 # --- engine (engine issue) ---

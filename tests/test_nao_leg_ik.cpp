@@ -134,6 +134,7 @@ TEMPLATE_TEST_CASE("leg IK: the right leg is the mirror image of the left", "[ki
   LegFk<TestType> left(Side::Left);
   const LegIk<TestType> right(left.description, Side::Right);
   const Eigen::Matrix<TestType, 3, 3> mirror = Eigen::Matrix<TestType, 3, 1>(1, -1, 1).asDiagonal();
+  int compared = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const auto target = left.pose(randomAngles(left.ik, random));
     kickdyn::PluckerTransform<TestType> mirrored;
@@ -146,10 +147,12 @@ TEMPLATE_TEST_CASE("leg IK: the right leg is the mirror image of the left", "[ki
     // Same angles, roll angles negated (Aldebaran keeps +x for the right roll axes); limits are mirrored too,
     // except RAnklePitch, so only compare where both are inside their limits.
     if (left_status == Status::Ok && right_status == Status::Ok) {
+      ++compared;
       const LegAngles<TestType> flip = (LegAngles<TestType>() << 1, -1, 1, 1, 1, -1).finished();
       CHECK_THAT(right_angles, IsApprox(flip.cwiseProduct(left_angles).eval(), angleTolerance<TestType>()));
     }
   }
+  CHECK(compared > 100);  // most random configurations lie inside both legs' limits
 }
 
 TEMPLATE_TEST_CASE("leg IK with a given HipYawPitch keeps position and sole plane", "[kinematics][nao_leg_ik]",

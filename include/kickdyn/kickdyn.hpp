@@ -46,3 +46,9 @@
 #include "kickdyn/engine/kick_engine.hpp"
 #include "kickdyn/engine/simulated_plant.hpp"
 #include "kickdyn/engine/kick_run.hpp"
+// @estimation
+#include "kickdyn/estimation/kalman_filter.hpp"
+#include "kickdyn/estimation/command_delay_buffer.hpp"
+#include "kickdyn/estimation/support_leg_gyro_model.hpp"
+#include "kickdyn/estimation/joint_motion_estimator.hpp"
+#include "kickdyn/robots/nao_joint_motion_estimation.hpp"

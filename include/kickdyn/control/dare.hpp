@@ -61,15 +61,17 @@ void ldltPivotRange(const Matrix& matrix, typename Matrix::RealScalar& smallest,
 /// Popov–Belevitch–Hautus test: rank [A − λI, B] = n for every eigenvalue |λ| ≥ 1 of A (stabilisability);
 /// applied to (Aᵀ, Q) it tests detectability of (A, Q^{1/2}) since ker Q = ker Q^{1/2}. Dynamic double matrices, so
 /// that the heavy decompositions are instantiated once for every size and scalar.
-inline bool unstableModesReachable(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+// A template (on the matrix type, always MatrixXd) so that the eigen-solver is compiled only where it is used.
+template <typename Matrix = Eigen::MatrixXd>
+bool unstableModesReachable(const Matrix& A, const Matrix& B) {
   using Complex = std::complex<double>;
   const Eigen::Index size = A.rows();
-  const Eigen::ComplexEigenSolver<Eigen::MatrixXd> eigen(A, false);
+  const Eigen::ComplexEigenSolver<Matrix> eigen(A, false);
   if (eigen.info() != Eigen::Success) {
     return false;
   }
   Eigen::MatrixXcd pencil(size, size + B.cols());
-  pencil.rightCols(B.cols()) = B.cast<Complex>();
+  pencil.rightCols(B.cols()) = B.template cast<Complex>();
   const double scale = std::max(A.cwiseAbs().maxCoeff(), B.cwiseAbs().maxCoeff());
   const double margin = 10.0 * std::pow(Eigen::NumTraits<double>::epsilon(), 1.0 / static_cast<double>(size));
   for (Eigen::Index i = 0; i < size; ++i) {
@@ -78,7 +80,7 @@ inline bool unstableModesReachable(const Eigen::MatrixXd& A, const Eigen::Matrix
     if (std::abs(lambda) < 1.0 - margin) {
       continue;
     }
-    pencil.leftCols(size) = A.cast<Complex>();
+    pencil.leftCols(size) = A.template cast<Complex>();
     pencil.leftCols(size).diagonal().array() -= lambda;
     const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(pencil);
     const double smallest = svd.singularValues()(size - 1);
@@ -90,8 +92,9 @@ inline bool unstableModesReachable(const Eigen::MatrixXd& A, const Eigen::Matrix
 }
 
 /// ρ(M), the largest eigenvalue modulus.
-inline double spectralRadius(const Eigen::MatrixXd& matrix) {
-  return Eigen::ComplexEigenSolver<Eigen::MatrixXd>(matrix, false).eigenvalues().cwiseAbs().maxCoeff();
+template <typename Matrix = Eigen::MatrixXd>
+double spectralRadius(const Matrix& matrix) {
+  return Eigen::ComplexEigenSolver<Matrix>(matrix, false).eigenvalues().cwiseAbs().maxCoeff();
 }
 
 }  // namespace dare_detail

@@ -162,7 +162,9 @@ class Model {
 namespace detail {
 
 /// A rotation taking e_z to the unit vector `axis`; an exact signed permutation for the coordinate axes ±e_k.
-inline Eigen::Matrix3d rotationFromZTo(const Eigen::Vector3d& axis) {
+// A template (always Vector3d) so that FromTwoVectors' SVD is compiled only where a Model is built.
+template <typename Vector3 = Eigen::Vector3d>
+Eigen::Matrix3d rotationFromZTo(const Vector3& axis) {
   for (int k = 0; k < 3; ++k) {
     for (double sign : {1.0, -1.0}) {
       if ((axis - sign * Eigen::Vector3d::Unit(k)).cwiseAbs().maxCoeff() < 1e-12) {

@@ -52,6 +52,23 @@ struct JointDescription {
   std::optional<MimicDescription> mimic;
 };
 
+/// True for the rotational inertia of a physical body: its principal moments satisfy the triangle inequality
+/// (which implies they are >= 0). Equivalently Σ = tr(I)/2·1 − I is positive semi-definite; that is tested by its
+/// principal minors, so no eigen-solver is compiled into every program that includes this header.
+inline bool isPhysicalInertia(const Eigen::Matrix3d& inertia_about_com) {
+  const Eigen::Matrix3d sigma = 0.5 * inertia_about_com.trace() * Eigen::Matrix3d::Identity() - inertia_about_com;
+  const double scale = 1.0 + inertia_about_com.cwiseAbs().maxCoeff();
+  const double tol = 1e-12 * scale;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    const double minor = sigma(i, i) * sigma(j, j) - sigma(i, j) * sigma(i, j);
+    if (sigma(i, i) < -tol || minor < -tol * scale) {
+      return false;
+    }
+  }
+  return sigma.determinant() >= -tol * scale * scale;
+}
+
 /// A whole robot. validate() checks that it is one tree with consistent, physical data and throws
 /// std::invalid_argument naming the first bad link or joint.
 struct RobotDescription {
@@ -113,15 +130,9 @@ struct RobotDescription {
           1e-12 * (1.0 + link.inertia_about_com.cwiseAbs().maxCoeff())) {
         fail("link '" + link.name + "' has a non-symmetric inertia");
       }
-      if (link.mass > 0.0) {
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(link.inertia_about_com, Eigen::EigenvaluesOnly);
-        const Eigen::Vector3d d = eigen.eigenvalues();
-        // Principal moments must be >= 0 and satisfy the triangle inequality (a physical body).
-        const double tol = 1e-12 * (1.0 + d.cwiseAbs().maxCoeff());
-        if (d.minCoeff() < -tol || d(0) + d(1) < d(2) - tol) {
-          fail("link '" + link.name + "' has an inertia that is not physical (not positive semi-definite or "
-               "violating the triangle inequality)");
-        }
+      if (link.mass > 0.0 && !isPhysicalInertia(link.inertia_about_com)) {
+        fail("link '" + link.name + "' has an inertia that is not physical (not positive semi-definite or "
+             "violating the triangle inequality)");
       }
     }
     std::vector<int> parent_count(links.size(), 0);

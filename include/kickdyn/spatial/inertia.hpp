@@ -13,10 +13,19 @@ namespace kickdyn {
 
 namespace detail {
 /// m = [[a00, a10, a20], [a10, a11, a21], [a20, a21, a22]].
+/// The entries are taken as Scalar (not deduced), so expression types such as AutoDiffScalar's convert.
+template <typename T>
+struct NonDeduced {
+  using type = T;
+};
+
 template <typename Scalar>
-EIGEN_ALWAYS_INLINE void setSymmetric(Eigen::Matrix<Scalar, 3, 3>& m, const Scalar& a00, const Scalar& a10,
-                                      const Scalar& a20, const Scalar& a11, const Scalar& a21,
-                                      const Scalar& a22) noexcept {
+EIGEN_ALWAYS_INLINE void setSymmetric(Eigen::Matrix<Scalar, 3, 3>& m, const typename NonDeduced<Scalar>::type& a00,
+                                      const typename NonDeduced<Scalar>::type& a10,
+                                      const typename NonDeduced<Scalar>::type& a20,
+                                      const typename NonDeduced<Scalar>::type& a11,
+                                      const typename NonDeduced<Scalar>::type& a21,
+                                      const typename NonDeduced<Scalar>::type& a22) noexcept {
   m(0, 0) = a00;
   m(1, 0) = a10;
   m(2, 0) = a20;
