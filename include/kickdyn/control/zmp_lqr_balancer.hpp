@@ -125,7 +125,8 @@ class ZmpLqrBalancer {
   /// One cycle: rebuild the model from `derivatives`, u_t = −K x_t (eq. (15)) with K from P_k (eq. (16)), then advance
   /// the pair motion with the jerk, θ′_{t+1} = θ′ + ΔTθ̇′ + ΔT²θ̈′/2 + ΔT³θ⃛′/6 (Wenk & Röfer 2014, Sect. 3.2).
   /// `zmp` is the current ZMP (e.g. from inverse dynamics), `zmp_demanded` p_d [m]. Statuses: InvalidInput (NaN/Inf
-  /// input or a gain that overflowed), NotPositiveDefinite (recursion broke down); then nothing changes.
+  /// input or a gain that overflowed), NotPositiveDefinite (recursion broke down); then the pair motion (θ′, θ̇′, θ̈′)
+  /// and `step` are left unchanged (only A() and B() show the rejected cycle's linear model).
   Status update(const SupportLegZmpDerivatives<Scalar>& derivatives, const Vector2& zmp, const Vector2& zmp_demanded,
                 ZmpLqrBalancerStep<Scalar>& step) noexcept {
     if (!zmp.allFinite() || !zmp_demanded.allFinite() || !derivatives.hip_pitch.allFinite() ||
