@@ -84,7 +84,7 @@ TEST_CASE("preview gains equal the gains of the DARE with the reference window i
   CHECK(gains.gp(0) == Approx(-gains.gi).epsilon(1e-12));
 }
 
-TEST_CASE("preview gains stabilise the loop and Gp decays over the preview window (Kajita 2003, Fig. 6)",
+TEST_CASE("preview gains stabilise the loop and Gp decays over the preview window (Kajita et al. 2003, Fig. 6)",
           "[preview]") {
   const kickdyn::PreviewController<double> controller(kajitaParameters<double>(320));
   const auto& gains = controller.gains();

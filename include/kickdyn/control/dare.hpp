@@ -99,7 +99,7 @@ double spectralRadius(const Matrix& matrix) {
 
 }  // namespace dare_detail
 
-/// Stabilising solution of the DARE (Chu et al. 2005, structure-preserving doubling algorithm for the DARE).
+/// Stabilising solution of the DARE (Chu et al. 2004, structure-preserving doubling algorithm for the DARE).
 ///
 /// Statuses: DimensionMismatch (A not square, B/Q/R not fitting), InvalidInput (NaN/Inf), NotSymmetric (Q or R),
 /// NotPositiveSemiDefinite (Q, by LDLᵀ pivots), NotPositiveDefinite (R, by LDLᵀ pivots), NotStabilizable (A, B),

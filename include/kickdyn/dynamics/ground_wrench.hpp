@@ -1,6 +1,6 @@
 /// @file ground_wrench.hpp
 /// The wrench the ground exerts on a robot standing on its root link (the support foot), by the simplified RNEA of
-/// Fang et al.: only the aggregated body wrenches are propagated, no joint torques.
+/// Fang & Pollard 2003: only the aggregated body wrenches are propagated, no joint torques.
 ///
 /// Frames and signs (docs/conventions.md): the root frame is the support sole frame, fixed to the ground; the result
 /// is the force f [N] and the moment τ [N m] about the sole origin, both in the sole frame, that the ground applies to
@@ -60,7 +60,7 @@ bool allFiniteScalars(const Eigen::Matrix<Scalar, 3, 1>& v) noexcept {
 
 /// W = Σ_i (I_i a_i + v_i ×* I_i v_i) over all bodies (the root body's weight included), with a_0 = (0; −g):
 /// the ground wrench on the robot for the joint motion (q, q̇, q̈). Fills the workspace's forward-pass buffers.
-// Wenk & Röfer 2014, Sect. 3.1 (simplified RNEA after Fang et al. 1998); kickdyn ZMP-derivative note, Sect. 1
+// Wenk & Röfer 2014, Sect. 3.1 (simplified RNEA after Fang & Pollard 2003); kickdyn ZMP-derivative note, Sect. 1
 template <typename Scalar>
 Status computeGroundWrench(const Model<Scalar>& model, Workspace<Scalar>& workspace,
                            const detail::ConstVectorRef<Scalar>& q, const detail::ConstVectorRef<Scalar>& qd,
