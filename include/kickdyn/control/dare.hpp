@@ -58,12 +58,19 @@ void ldltPivotRange(const Matrix& matrix, typename Matrix::RealScalar& smallest,
   smallest = ldlt.vectorD().minCoeff() / scale;
 }
 
+template <typename Matrix>
+struct NonDeducedMatrix {
+  using type = Matrix;
+};
+
 /// Popov–Belevitch–Hautus test: rank [A − λI, B] = n for every eigenvalue |λ| ≥ 1 of A (stabilisability);
 /// applied to (Aᵀ, Q) it tests detectability of (A, Q^{1/2}) since ker Q = ker Q^{1/2}. Dynamic double matrices, so
 /// that the heavy decompositions are instantiated once for every size and scalar.
-// A template (on the matrix type, always MatrixXd) so that the eigen-solver is compiled only where it is used.
+/// `Matrix` is never deduced (always MatrixXd; arguments convert): being a template parameter, it keeps the
+/// eigen-solver out of programs that include this header without solving a DARE.
 template <typename Matrix = Eigen::MatrixXd>
-bool unstableModesReachable(const Matrix& A, const Matrix& B) {
+bool unstableModesReachable(const typename NonDeducedMatrix<Matrix>::type& A,
+                            const typename NonDeducedMatrix<Matrix>::type& B) {
   using Complex = std::complex<double>;
   const Eigen::Index size = A.rows();
   const Eigen::ComplexEigenSolver<Matrix> eigen(A, false);
@@ -93,7 +100,7 @@ bool unstableModesReachable(const Matrix& A, const Matrix& B) {
 
 /// ρ(M), the largest eigenvalue modulus.
 template <typename Matrix = Eigen::MatrixXd>
-double spectralRadius(const Matrix& matrix) {
+double spectralRadius(const typename NonDeducedMatrix<Matrix>::type& matrix) {
   return Eigen::ComplexEigenSolver<Matrix>(matrix, false).eigenvalues().cwiseAbs().maxCoeff();
 }
 
