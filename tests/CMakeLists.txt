@@ -53,8 +53,7 @@ kickdyn_add_test(test_nao_leg_ik test_nao_leg_ik.cpp)
 kickdyn_add_test(test_com_ik test_com_ik.cpp)
 kickdyn_add_test(test_kinematics_allocation test_kinematics_allocation.cpp)
 # --- estimation (engine issue) ---
-# Written, not yet registered: test_kalman_filter.cpp (its float case of the stiff Joseph-form test fails),
-# test_joint_motion_estimator.cpp and test_estimation_allocation.cpp (never compiled yet). See docs/estimation.md.
+kickdyn_add_test(test_kalman_filter test_kalman_filter.cpp)
 # --- engine (engine issue) ---
 # Written, not yet registered (not yet compiled to the end; the default kick is still refused by start(), see
 # docs/engine.md "State of this part"): test_kick_engine.cpp, test_engine_allocation.cpp.

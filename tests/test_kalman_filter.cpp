@@ -1,9 +1,10 @@
-// Tests of KalmanFilter (square-root form) against independent truth: a textbook dense Joseph-form recursion in
-// long double, closed forms (scalar Riccati equation, weighted mean, least squares), the steady state given by the
-// DARE solver (duality), and its refusals; and of CommandDelayBuffer.
+// Tests of KalmanFilter (square-root form) against independent truth: a textbook dense covariance-form recursion
+// with the Joseph update in long double (a second algorithm), closed forms (scalar Riccati equation, weighted mean,
+// least squares), the filtering Riccati equation at the steady state, the consistency of a simulation with known
+// noise (NEES and NIS against chi-square bounds), and its refusals; and of CommandDelayBuffer.
+// Sizes are few on purpose (N = 1, 2, 3, 6; M = 1, 2, 3): each one is compiled for float and double.
 #include <catch2/catch.hpp>
 
-#include "kickdyn/control/dare.hpp"
 #include "kickdyn/estimation/command_delay_buffer.hpp"
 #include "kickdyn/estimation/kalman_filter.hpp"
 #include "support/approx.hpp"
@@ -33,35 +34,37 @@ Eigen::Matrix<Scalar, 1, 1> scalarMatrix(double value) {
   return Eigen::Matrix<Scalar, 1, 1>(static_cast<Scalar>(value));
 }
 
-// The textbook filter (Simon 2006, Sect. 5.1) with the Joseph-form update, dense, in long double.
-template <int N>
-struct DenseKalman {
-  Eigen::Matrix<Real, N, 1> x;
-  Eigen::Matrix<Real, N, N> p;
+using RealMatrix = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>;
+using RealVector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
 
-  template <typename F, typename Q>
-  void predict(const F& f, const Q& q) {
-    const Eigen::Matrix<Real, N, N> fr = f.template cast<Real>();
-    x = (fr * x).eval();
-    p = (fr * p * fr.transpose() + q.template cast<Real>()).eval();
+template <typename Derived>
+RealMatrix real(const Eigen::MatrixBase<Derived>& matrix) {
+  return matrix.template cast<Real>();
+}
+
+// The textbook filter (Simon 2006, Sect. 5.1) with the Joseph-form update, dense, in long double, dynamic sizes
+// (one instantiation for every test).
+struct DenseKalman {
+  RealVector x;
+  RealMatrix p;
+
+  void predict(const RealMatrix& f, const RealMatrix& q) {
+    x = (f * x).eval();
+    p = (f * p * f.transpose() + q).eval();
   }
-  template <typename Z, typename H, typename R>
-  void update(const Z& z, const H& h, const R& r) {
-    constexpr int M = Z::RowsAtCompileTime;
-    const Eigen::Matrix<Real, M, N> hr = h.template cast<Real>();
-    const Eigen::Matrix<Real, M, M> rr = r.template cast<Real>();
-    const Eigen::Matrix<Real, M, M> s = hr * p * hr.transpose() + rr;
-    const Eigen::Matrix<Real, N, M> k = p * hr.transpose() * s.inverse();
-    x = (x + k * (z.template cast<Real>() - hr * x)).eval();
-    const Eigen::Matrix<Real, N, N> i_kh = Eigen::Matrix<Real, N, N>::Identity() - k * hr;
-    p = (i_kh * p * i_kh.transpose() + k * rr * k.transpose()).eval();
+  void update(const RealVector& z, const RealMatrix& h, const RealMatrix& r) {
+    const RealMatrix s = h * p * h.transpose() + r;
+    const RealMatrix k = p * h.transpose() * s.inverse();
+    x = (x + k * (z - h * x)).eval();
+    const RealMatrix i_kh = RealMatrix::Identity(p.rows(), p.cols()) - k * h;
+    p = (i_kh * p * i_kh.transpose() + k * r * k.transpose()).eval();
   }
 };
 
 // max |P_ij − P*_ij| / sqrt(P*_ii P*_jj): the error relative to the standard deviations, meaningful across decades.
 template <typename Scalar, int N>
-double normalisedCovarianceError(const KalmanFilter<Scalar, N>& filter, const Eigen::Matrix<Real, N, N>& truth) {
-  const Eigen::Matrix<Real, N, N> p = filter.covariance().template cast<Real>();
+double normalisedCovarianceError(const KalmanFilter<Scalar, N>& filter, const RealMatrix& truth) {
+  const RealMatrix p = real(filter.covariance());
   double worst = 0.0;
   for (int i = 0; i < N; ++i) {
     for (int j = 0; j < N; ++j) {
@@ -74,8 +77,8 @@ double normalisedCovarianceError(const KalmanFilter<Scalar, N>& filter, const Ei
 
 // max |x_i − x*_i| / σ*_i: the state error in units of its own standard deviation.
 template <typename Scalar, int N>
-double normalisedStateError(const KalmanFilter<Scalar, N>& filter, const DenseKalman<N>& truth) {
-  const Eigen::Matrix<Real, N, 1> x = filter.state().template cast<Real>();
+double normalisedStateError(const KalmanFilter<Scalar, N>& filter, const DenseKalman& truth) {
+  const RealVector x = real(filter.state());
   double worst = 0.0;
   for (int i = 0; i < N; ++i) {
     worst = std::max(worst, static_cast<double>(std::abs(x(i) - truth.x(i)) / std::sqrt(truth.p(i, i))));
@@ -179,28 +182,33 @@ TEMPLATE_TEST_CASE("a line's offset and slope equal the regularised least-square
 TEMPLATE_TEST_CASE("one update equals the textbook Joseph form and the short form when well conditioned",
                    "[kalman]", float, double) {
   using Scalar = TestType;
-  constexpr int N = 4;
+  constexpr int N = 6;
   std::mt19937 random(5);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  Eigen::Matrix4d a = Eigen::Matrix4d::NullaryExpr([&](Eigen::Index, Eigen::Index) { return uniform(random); });
-  const Eigen::Matrix4d p0 = a * a.transpose() + Eigen::Matrix4d::Identity();
-  const Eigen::Matrix<double, 2, N> h =
-      Eigen::Matrix<double, 2, N>::NullaryExpr([&](Eigen::Index, Eigen::Index) { return uniform(random); });
+  auto randomMatrix = [&](Eigen::Index rows, Eigen::Index cols) {
+    return Eigen::MatrixXd::NullaryExpr(rows, cols, [&](Eigen::Index, Eigen::Index) { return uniform(random); })
+        .eval();
+  };
+  const Eigen::MatrixXd a = randomMatrix(N, N);
+  const Eigen::MatrixXd p0 = a * a.transpose() + Eigen::MatrixXd::Identity(N, N);
+  const Eigen::MatrixXd h = randomMatrix(2, N);
   const Eigen::Matrix2d r = (Eigen::Matrix2d() << 0.3, 0.1, 0.1, 0.5).finished();  // correlated noise
-  const Eigen::Vector4d x0(0.1, -0.2, 0.3, 0.4);
+  const Eigen::VectorXd x0 = randomMatrix(N, 1);
   const Eigen::Vector2d z(1.0, -1.0);
 
   KalmanFilter<Scalar, N> filter;
-  REQUIRE(filter.reset(x0.cast<Scalar>(), p0.cast<Scalar>()) == Status::Ok);
-  REQUIRE(filter.update(z.cast<Scalar>(), h.cast<Scalar>(), r.cast<Scalar>()) == Status::Ok);
+  REQUIRE(filter.reset(Eigen::Matrix<Scalar, N, 1>(x0.cast<Scalar>()), Eigen::Matrix<Scalar, N, N>(p0.cast<Scalar>())) ==
+          Status::Ok);
+  REQUIRE(filter.update(Eigen::Matrix<Scalar, 2, 1>(z.cast<Scalar>()), Eigen::Matrix<Scalar, 2, N>(h.cast<Scalar>()),
+                        Eigen::Matrix<Scalar, 2, 2>(r.cast<Scalar>())) == Status::Ok);
 
   // Short form in double: K = P Hᵀ (H P Hᵀ + R)⁻¹, x⁺ = x + K (z − H x), P⁺ = (I − K H) P.
-  const Eigen::Matrix<double, N, 2> k = p0 * h.transpose() * (h * p0 * h.transpose() + r).inverse();
-  const Eigen::Vector4d x_short = x0 + k * (z - h * x0);
-  const Eigen::Matrix4d p_short = (Eigen::Matrix4d::Identity() - k * h) * p0;
+  const Eigen::MatrixXd k = p0 * h.transpose() * (h * p0 * h.transpose() + r).inverse();
+  const Eigen::VectorXd x_short = x0 + k * (z - h * x0);
+  const Eigen::MatrixXd p_short = (Eigen::MatrixXd::Identity(N, N) - k * h) * p0;
   const double tolerance = std::is_same<Scalar, float>::value ? 1e-5 : 1e-13;
-  CHECK_THAT(filter.state().template cast<double>().eval(), IsApprox(x_short, tolerance, tolerance));
-  CHECK_THAT(filter.covariance().template cast<double>().eval(), IsApprox(p_short, tolerance, tolerance));
+  CHECK_THAT(Eigen::VectorXd(filter.state().template cast<double>()), IsApprox(x_short, tolerance, tolerance));
+  CHECK_THAT(Eigen::MatrixXd(filter.covariance().template cast<double>()), IsApprox(p_short, tolerance, tolerance));
   CHECK(filter.covariance() == filter.covariance().transpose());
   CHECK(factorIsLowerWithPositiveDiagonal(filter));
 }
@@ -233,7 +241,7 @@ TEMPLATE_TEST_CASE("stiff joint filters with Wenk's noise scale follow the long-
   p0_diagonal << Scalar(3e-4), Scalar(0.03), Scalar(3), Scalar(3e-4), Scalar(0.03), Scalar(3);
   KalmanFilter<Scalar, N> filter;
   REQUIRE(filter.reset(Eigen::Matrix<Scalar, N, 1>::Zero(), MatrixN(p0_diagonal.asDiagonal())) == Status::Ok);
-  DenseKalman<N> truth{Eigen::Matrix<Real, N, 1>::Zero(), p0_diagonal.template cast<Real>().asDiagonal()};
+  DenseKalman truth{RealVector::Zero(N), RealMatrix(real(p0_diagonal).asDiagonal())};
 
   std::mt19937 random(2);
   std::normal_distribution<double> noise(0.0, 1e-3);
@@ -241,11 +249,11 @@ TEMPLATE_TEST_CASE("stiff joint filters with Wenk's noise scale follow the long-
   double worst_covariance = 0.0;
   for (int k = 0; k < 2000; ++k) {
     REQUIRE(filter.predict(f, q) == Status::Ok);
-    truth.predict(f, q);
+    truth.predict(real(f), real(q));
     const Eigen::Matrix<Scalar, 3, 1> z(static_cast<Scalar>(noise(random)), static_cast<Scalar>(noise(random)),
                                         static_cast<Scalar>(1e-3 * noise(random)));
     REQUIRE(filter.update(z, h, r) == Status::Ok);
-    truth.update(z, h, r);
+    truth.update(real(z), real(h), real(r));
     REQUIRE(filter.covariance() == filter.covariance().transpose());
     REQUIRE(factorIsLowerWithPositiveDiagonal(filter));
     worst_state = std::max(worst_state, normalisedStateError(filter, truth));
@@ -256,11 +264,37 @@ TEMPLATE_TEST_CASE("stiff joint filters with Wenk's noise scale follow the long-
   const double covariance_tolerance = std::is_same<Scalar, float>::value ? 2e-4 : 1e-11;
   CHECK(worst_state < state_tolerance);
   CHECK(worst_covariance < covariance_tolerance);
-  // The range the factor form has to cope with.
-  CHECK(truth.p.diagonal().minCoeff() < 1e-11L);
+  // The range the factor form has to cope with (a property of the scenario, checked on the truth): P spans
+  // more than ten decades over the run, beyond float's 1/ε ≈ 1.7e7 for a dense P.
+  CHECK(truth.p.diagonal().minCoeff() < 1e-10L);  // P₀ had 3
 }
 
-TEMPLATE_TEST_CASE("the steady-state prior covariance solves the filtering DARE", "[kalman]", float, double) {
+namespace {
+
+// The stabilising solution of the filtering Riccati equation X = F X Fᵀ − F X Hᵀ (H X Hᵀ + R)⁻¹ H X Fᵀ + Q (the
+// steady-state prior covariance) by the structure-preserving doubling algorithm (Chu et al. 2004) on the dual
+// LQR problem A = Fᵀ, G = Hᵀ R⁻¹ H, in long double: an algorithm independent of the filter's recursion.
+RealMatrix steadyStatePriorCovariance(const RealMatrix& f, const RealMatrix& h, const RealMatrix& q,
+                                      const RealMatrix& r) {
+  const RealMatrix identity = RealMatrix::Identity(f.rows(), f.cols());
+  RealMatrix a = f.transpose();
+  RealMatrix g = h.transpose() * r.inverse() * h;
+  RealMatrix x = q;
+  for (int k = 0; k < 60; ++k) {
+    const RealMatrix w = (identity + g * x).inverse();
+    const RealMatrix a_next = a * w * a;
+    const RealMatrix g_next = g + a * w * g * a.transpose();
+    x = (x + a.transpose() * x * w * a).eval();
+    a = a_next;
+    g = g_next;
+  }
+  return x;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("the steady-state prior covariance solves the filtering Riccati equation", "[kalman]", float,
+                   double) {
   using Scalar = TestType;
   // One joint of the estimator: constant acceleration, T = 10 ms, Wenk's σ per cycle, r = 5.82129e-7 rad².
   const double deg = 3.14159265358979323846 / 180.0;
@@ -271,40 +305,105 @@ TEMPLATE_TEST_CASE("the steady-state prior covariance solves the filtering DARE"
   const Eigen::Matrix3d q = sigma.cwiseAbs2().asDiagonal();
   const Eigen::RowVector3d h(1.0, 0.0, 0.0);
   const Eigen::Matrix<double, 1, 1> r(5.82129e-7);
-  // Duality: the prior covariance P⁻ = F P⁻ Fᵀ − F P⁻ Hᵀ (H P⁻ Hᵀ + R)⁻¹ H P⁻ Fᵀ + Q is the control DARE with
-  // A = Fᵀ, B = Hᵀ, solved by the doubling algorithm (a different algorithm from the filter's recursion).
-  kickdyn::DareSolution<Real, 3, 1> dare;
-  REQUIRE(kickdyn::solveDare(f.transpose().cast<Real>().eval(), h.transpose().cast<Real>().eval(),
-                             q.cast<Real>().eval(), r.cast<Real>().eval(), dare) == Status::Ok);
+  const RealMatrix x = steadyStatePriorCovariance(real(f), real(h), real(q), real(r));
+  // The solution solves the equation (normalised by the standard deviations): one textbook step maps it to itself.
+  DenseKalman step{RealVector::Zero(3), x};
+  step.update(RealVector::Zero(1), real(h), real(r));
+  step.predict(real(f), real(q));
+  const RealMatrix& riccati = step.p;
+  double residual = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      residual = std::max(residual, static_cast<double>(std::abs(riccati(i, j) - x(i, j)) /
+                                                        std::sqrt(x(i, i) * x(j, j))));
+    }
+  }
+  INFO("normalised Riccati residual of the doubling solution " << residual);
+  REQUIRE(residual < 1e-12);
 
+  // The filter from Wenk's initial σ (1°, 10°/s, 100°/s²). Its slowest closed-loop pole is about 0.99983 per
+  // cycle (a time constant of 6000 cycles), so 150000 cycles leave a transient far below the tolerances.
   KalmanFilter<Scalar, 3> filter;
   const Eigen::Vector3d p0(1.0 * deg, 10.0 * deg, 100.0 * deg);
   const Eigen::Matrix<Scalar, 3, 3> initial_covariance = p0.cwiseAbs2().cast<Scalar>().asDiagonal();
   REQUIRE(filter.reset(Eigen::Matrix<Scalar, 3, 1>::Zero(), initial_covariance) == Status::Ok);
   const Eigen::Matrix<Scalar, 3, 3> noise_factor = sigma.cast<Scalar>().asDiagonal();
-  for (int k = 0; k < 20000; ++k) {
-    REQUIRE(filter.predictWithNoiseFactor(f.cast<Scalar>(), noise_factor) == Status::Ok);
-    if (k == 19999) {
+  const Eigen::Matrix<Scalar, 3, 3> f_scalar = f.cast<Scalar>();
+  const Eigen::Matrix<Scalar, 1, 3> h_scalar = h.cast<Scalar>();
+  const Eigen::Matrix<Scalar, 1, 1> r_scalar = r.cast<Scalar>();
+  const int steps = 150000;
+  int refused = 0;
+  for (int k = 0; k < steps; ++k) {
+    refused += filter.predictWithNoiseFactor(f_scalar, noise_factor) == Status::Ok ? 0 : 1;
+    if (k == steps - 1) {
       break;  // compare the prior
     }
-    REQUIRE(filter.update(scalarMatrix<Scalar>(0.0), h.cast<Scalar>(), r.cast<Scalar>()) == Status::Ok);
+    refused += filter.update(scalarMatrix<Scalar>(0.0), h_scalar, r_scalar) == Status::Ok ? 0 : 1;
   }
-  const Eigen::Matrix<Real, 3, 3> prior = filter.covariance().template cast<Real>();
-  double worst = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      worst = std::max(worst, static_cast<double>(std::abs(prior(i, j) - dare.X(i, j)) /
-                                                  std::sqrt(dare.X(i, i) * dare.X(j, j))));
-    }
-  }
-  INFO("normalised difference to the DARE solution " << worst);
+  REQUIRE(refused == 0);
+  const double worst = normalisedCovarianceError(filter, x);
+  INFO("normalised difference of the filter's prior to the steady state " << worst);
   CHECK(worst < (std::is_same<Scalar, float>::value ? 1e-3 : 1e-8));
+}
+
+TEMPLATE_TEST_CASE("a simulation with known noise is consistent: NEES and NIS within chi-square bounds", "[kalman]",
+                   float, double) {
+  using Scalar = TestType;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  // A constant-acceleration target, T = 0.1 s, process noise and position noise of known σ, seeded. The filter's
+  // error after `steps` cycles is N(0, P) if the filter is right, so over independent runs the sum of
+  // NEES = eᵀ P⁻¹ e is chi-square with 3·runs degrees of freedom and the sum of NIS = ν² / S with `runs`.
+  const double t = 0.1;
+  Eigen::Matrix3d f;
+  f << 1.0, t, 0.5 * t * t, 0.0, 1.0, t, 0.0, 0.0, 1.0;
+  const Eigen::Vector3d sigma(0.01, 0.02, 0.05);
+  const double measurement_sigma = 0.1;
+  const Matrix3 noise_factor = sigma.cast<Scalar>().asDiagonal();
+  const Eigen::Matrix<Scalar, 1, 3> h(Scalar(1), Scalar(0), Scalar(0));
+  const Eigen::Matrix<Scalar, 1, 1> r(static_cast<Scalar>(measurement_sigma * measurement_sigma));
+  const Eigen::Vector3d p0(1.0, 0.5, 0.2);
+  const int runs = 400;
+  const int steps = 60;
+  std::mt19937 random(23);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  double nees_sum = 0.0;
+  double nis_sum = 0.0;
+  for (int run = 0; run < runs; ++run) {
+    Eigen::Vector3d truth(p0(0) * unit(random), p0(1) * unit(random), p0(2) * unit(random));
+    KalmanFilter<Scalar, 3> filter;
+    REQUIRE(filter.reset(Vector3::Zero(), Matrix3(p0.cwiseAbs2().cast<Scalar>().asDiagonal())) == Status::Ok);
+    for (int k = 0; k < steps; ++k) {
+      truth = f * truth + Eigen::Vector3d(sigma(0) * unit(random), sigma(1) * unit(random), sigma(2) * unit(random));
+      REQUIRE(filter.predictWithNoiseFactor(f.cast<Scalar>(), noise_factor) == Status::Ok);
+      const double z = truth(0) + measurement_sigma * unit(random);
+      if (k == steps - 1) {
+        const double innovation = z - static_cast<double>(filter.state()(0));
+        const double s = static_cast<double>(filter.covariance()(0, 0)) + measurement_sigma * measurement_sigma;
+        nis_sum += innovation * innovation / s;
+      }
+      REQUIRE(filter.update(Eigen::Matrix<Scalar, 1, 1>(static_cast<Scalar>(z)), h, r) == Status::Ok);
+    }
+    const Eigen::Vector3d error = truth - filter.state().template cast<double>();
+    const Eigen::Matrix3d p = filter.covariance().template cast<double>();
+    nees_sum += error.dot(p.ldlt().solve(error));
+  }
+  // Two-sided 99.9 % bounds by the Wilson–Hilferty approximation of the chi-square quantiles (z = 3.29).
+  auto chiSquareBound = [](double dof, double z) {
+    const double c = 2.0 / (9.0 * dof);
+    return dof * std::pow(1.0 - c + z * std::sqrt(c), 3.0);
+  };
+  INFO("NEES sum " << nees_sum << " (dof " << 3 * runs << "), NIS sum " << nis_sum << " (dof " << runs << ")");
+  CHECK(nees_sum > chiSquareBound(3.0 * runs, -3.29));
+  CHECK(nees_sum < chiSquareBound(3.0 * runs, 3.29));
+  CHECK(nis_sum > chiSquareBound(runs, -3.29));
+  CHECK(nis_sum < chiSquareBound(runs, 3.29));
 }
 
 TEMPLATE_TEST_CASE("sequential uncorrelated blocks equal the batch update; the noise factor equals Q", "[kalman]",
                    float, double) {
   using Scalar = TestType;
-  constexpr int N = 5;
+  constexpr int N = 6;
   std::mt19937 random(8);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   auto randomMatrix = [&](auto shape) {
@@ -325,16 +424,16 @@ TEMPLATE_TEST_CASE("sequential uncorrelated blocks equal the batch update; the n
   KalmanFilter<Scalar, N> batch, sequential;
   REQUIRE(batch.reset(Eigen::Matrix<Scalar, N, 1>::Zero(), p0) == Status::Ok);
   REQUIRE(sequential.reset(Eigen::Matrix<Scalar, N, 1>::Zero(), p0) == Status::Ok);
-  DenseKalman<N> truth{Eigen::Matrix<Real, N, 1>::Zero(), p0.template cast<Real>()};
+  DenseKalman truth{RealVector::Zero(N), real(p0)};
   REQUIRE(batch.predict(f, q) == Status::Ok);
   REQUIRE(sequential.predictWithNoiseFactor(f, g) == Status::Ok);
-  truth.predict(f, q);
+  truth.predict(real(f), real(q));
   REQUIRE(batch.update(z, h, r) == Status::Ok);
   REQUIRE(sequential.update(z.template head<2>().eval(), h.template topRows<2>().eval(),
                             r.template topLeftCorner<2, 2>().eval()) == Status::Ok);
   REQUIRE(sequential.update(z.template tail<1>().eval(), h.template bottomRows<1>().eval(),
                             r.template bottomRightCorner<1, 1>().eval()) == Status::Ok);
-  truth.update(z, h, r);
+  truth.update(real(z), real(h), real(r));
   const double tolerance = std::is_same<Scalar, float>::value ? 2e-5 : 1e-13;
   for (const auto* filter : {&batch, &sequential}) {
     CHECK(normalisedStateError(*filter, truth) < tolerance);
