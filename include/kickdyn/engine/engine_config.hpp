@@ -59,12 +59,22 @@ struct KickEngineConfig {
   Scalar return_duration = Scalar(1.0);  ///< ZMP back between the feet [s]
   Scalar settle_duration = Scalar(0.5);  ///< hold after the return before Done [s]
   Scalar max_kick_duration = Scalar(3);  ///< longest T accepted by start() (sizes the ZMP plan) [s]
+  /// Forward lean of the torso while the kick foot is up [rad], blended in while the ZMP shifts and out while it
+  /// returns: the NAO's hip pitch reaches only 0.484 rad (27.7°) behind an upright torso, too little for the
+  /// wind-up behind the support foot; a lean of φ adds φ to that range (kickdyn's choice, docs/engine.md).
+  Scalar kick_torso_pitch = Scalar(0.3);
+  /// Sideways lean of the torso towards the support foot, blended like the pitch [rad]: the support hip must sit
+  /// ~6 cm beside the support sole to bring the COM over it, which upright needs HipRoll at its −0.379 rad limit.
+  Scalar kick_torso_roll = Scalar(0.2);
   int preview_steps = 50;                ///< N of the preview controller (Wenk: 50 frames)
   bool preview_uses_measured_zmp = false;  ///< Sect. 3.3 variant: the estimated ZMP in the error sum
   PreviewParameters<Scalar> preview;     ///< dt, com_height and preview_steps are overwritten from the stance
   ZmpLqrBalancerParameters<Scalar> lqr;  ///< dt is overwritten from the version
   /// start() checks the trajectory with the kick leg's IK: joints must stay this far inside their limits [rad] ...
   Scalar reach_joint_margin = Scalar(0.02);
+  /// ... and the kick knee bent at least this much [rad]: a stretched knee is the leg's singularity, where joint
+  /// velocities jump and the ZMP with them ...
+  Scalar reach_min_knee_bend = Scalar(0.15);
   int reach_attempts = 8;                ///< ... else the strike circle moves forward, at most this many builds
   Scalar reach_shift = Scalar(0.01);     ///< ... by this much per build [m]
   int ik_iterations = 3;                 ///< bound on the COM-IK steps per cycle (warm-started)
@@ -105,6 +115,7 @@ struct KickTelemetry {
   Vector2 model_zmp = Vector2::Zero();        ///< ZMP of the cart-table model (preview balancer only) [m]
   Vector3 commanded_com = Vector3::Zero();    ///< COM of the commanded angles [m]
   Vector3 demanded_kick_foot = Vector3::Zero();  ///< kick-sole origin demanded [m]
+  Scalar torso_lean = Scalar(0);              ///< fraction of kick_torso_pitch/_roll demanded from the COM IK
   Scalar support_margin = Scalar(0);          ///< signed distance of the estimated ZMP inside the polygon [m]
   Status ik_status = Status::Ok;
   Status balancer_status = Status::Ok;

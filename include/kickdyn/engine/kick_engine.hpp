@@ -103,6 +103,9 @@ class KickEngine {
     double_support_ = Polygon::convexHull(both);
 
     const std::string prefix = support_side == nao::Side::Left ? "L" : "R";
+    for (std::size_t j = 1; j < 6; ++j) {  // 0: HipYawPitch, the support leg's coordinate
+      kick_columns_[j] = require(ik_.kickLeg().jointNames()[j]);
+    }
     columns_.hip_pitch = require(prefix + "HipPitch");
     columns_.ankle_pitch = require(prefix + "AnklePitch");
     columns_.hip_roll = require(prefix + "HipRoll");
@@ -123,6 +126,7 @@ class KickEngine {
     abort_from_ = stance_;
     estimate_q_ = stance_;
     predicted_ = stance_;
+    reach_q_ = stance_;
     estimate_qd_ = VectorX::Zero(n);
     estimate_qdd_ = VectorX::Zero(n);
     resetToStance();
@@ -258,9 +262,12 @@ class KickEngine {
     else if (!positive(c.return_duration)) problem = "return_duration must be positive";
     else if (!(c.settle_duration >= Scalar(0))) problem = "settle_duration must be >= 0";
     else if (!positive(c.max_kick_duration) || c.max_kick_duration > Scalar(10)) problem = "max_kick_duration must be in (0, 10] s";
+    else if (!(c.kick_torso_pitch >= Scalar(0) && c.kick_torso_pitch <= Scalar(0.6))) problem = "kick_torso_pitch must be in [0, 0.6] rad";
+    else if (!(c.kick_torso_roll >= Scalar(0) && c.kick_torso_roll <= Scalar(0.4))) problem = "kick_torso_roll must be in [0, 0.4] rad";
     else if (c.preview_steps < 1 || c.preview_steps > 1000) problem = "preview_steps must be in [1, 1000]";
     else if (c.ik_iterations < 1 || c.ik_iterations > 50) problem = "ik_iterations must be in [1, 50]";
     else if (!(c.reach_joint_margin >= Scalar(0))) problem = "reach_joint_margin must be >= 0";
+    else if (!(c.reach_min_knee_bend >= Scalar(0) && c.reach_min_knee_bend < Scalar(1))) problem = "reach_min_knee_bend must be in [0, 1) rad";
     else if (c.reach_attempts < 1 || c.reach_attempts > 100) problem = "reach_attempts must be in [1, 100]";
     else if (!(c.reach_shift >= Scalar(0) && c.reach_shift <= Scalar(0.05))) problem = "reach_shift must be in [0, 0.05] m";
     else if (!(c.offset_filter_gain > Scalar(0) && c.offset_filter_gain <= Scalar(1))) problem = "offset_filter_gain must be in (0, 1]";
@@ -308,7 +315,8 @@ class KickEngine {
   }
 
   /// Builds the trajectory and checks every sample of it with the kick leg's analytic IK from the torso pose the
-  /// kick phase is expected to have (the stance torso moved by the planned COM shift): the NAO's ankle-pitch and
+  /// kick phase is expected to have (the stance torso moved by the planned COM shift and leaned forward by
+  /// kick_torso_pitch; the trajectory's reach sphere centred on that posture's kick hip): the NAO's ankle-pitch and
   /// hip-pitch limits bound the wind-up behind the hip more tightly than the reach sphere of the trajectory. If a
   /// sample is unreachable or within reach_joint_margin of a limit, the centre of the strike circle (the support
   /// hip's x, y in Fig. 1b) moves forward by reach_shift (a shorter wind-up) and reach_margin grows by a quarter of it
@@ -316,21 +324,22 @@ class KickEngine {
   /// Unreachable; then the last started kick stays as it was.
   Status buildReachable(const KickRequest<Scalar>& request) noexcept {
     KickGeometry<Scalar> geometry = config_.geometry;
-    // The torso pose of the kick phase: the COM IK's answer for the COM on the target ZMP, both feet down.
+    // The posture of the kick phase: the COM IK's answer for the COM on the target ZMP, the torso leaned, the kick
+    // foot at its start.
     predicted_ = stance_;
     nao::ComIkDemand<Scalar> demand;
     demand.com << target_zmp_, stance_com_.z();
+    demand.sole_R_torso = leanedTorso(Scalar(1));
     demand.sole_X_kick_sole.rotation.setIdentity();
     demand.sole_X_kick_sole.translation = geometry_.start;
-    for (int i = 0; i < 10; ++i) {
-      nao::ComIkResult<Scalar> result;
-      if (ik_.solve(model_, workspace_, demand, predicted_, result) == Status::Ok) {
-        break;
-      }
-    }
+    solvePosture(demand, predicted_);
     computeForwardKinematics(model_, workspace_, predicted_);
-    const PluckerTransform<Scalar> kick_torso = linkPose(model_, workspace_, torso_link_).inverse();
     const nao::LegIk<Scalar>& leg = ik_.kickLeg();
+    // The reach sphere of the trajectory around the kick hip where this posture puts it (right-foot description).
+    geometry.kick_hip = linkPose(model_, workspace_, torso_link_).applyToPoint(leg.hipInTorso());
+    if (config_.kick_foot == KickFoot::Left) {
+      geometry.kick_hip.y() = -geometry.kick_hip.y();
+    }
     const Scalar margin = config_.reach_joint_margin;
     reach_failure_joint_ = -1;
     for (int attempt = 0; attempt < config_.reach_attempts; ++attempt) {
@@ -338,25 +347,25 @@ class KickEngine {
       if (status != Status::Ok) {
         return attempt == 0 ? status : Status::Unreachable;
       }
+      // Every sample through the COM IK as the kick phase will run it: the torso moves to keep the COM while the
+      // kick leg swings, which moves the hip relative to the trajectory.
+      reach_q_ = predicted_;
       reach_failure_joint_ = -1;
       for (int i = 0; i <= kReachSamples && reach_failure_joint_ < 0; ++i) {
         const Scalar t = trajectory_.duration() * static_cast<Scalar>(i) / Scalar(kReachSamples);
-        Vector3 position, velocity, acceleration;
-        trajectory_.evaluate(t, position, velocity, acceleration);
-        if (position.z() < geometry.strike_plane_height / Scalar(2)) {
-          continue;  // near the ground at the start and end: the stance's pose, checked every cycle by the COM IK
-        }
-        PluckerTransform<Scalar> sole;
-        sole.rotation.setIdentity();
-        sole.translation = position;
-        nao::LegAngles<Scalar> angles = nao::LegAngles<Scalar>::Zero();
-        const Status ik = leg.solve(kick_torso * sole, Scalar(0), angles);
-        for (int j = 1; j < 6 && reach_failure_joint_ < 0; ++j) {
-          if (!(angles(j) >= leg.lowerLimits()(j) + margin && angles(j) <= leg.upperLimits()(j) - margin)) {
-            reach_failure_joint_ = j;
+        Vector3 velocity, acceleration;
+        trajectory_.evaluate(t, demand.sole_X_kick_sole.translation, velocity, acceleration);
+        const nao::ComIkResult<Scalar> result = solvePosture(demand, reach_q_);
+        for (std::size_t j = 1; j < 6 && reach_failure_joint_ < 0; ++j) {
+          const Scalar angle = reach_q_(kick_columns_[j]);
+          const auto k = static_cast<Eigen::Index>(j);
+          const Scalar lower = j == 3 ? std::max(leg.lowerLimits()(k) + margin, config_.reach_min_knee_bend)
+                                      : leg.lowerLimits()(k) + margin;
+          if (!(angle >= lower && angle <= leg.upperLimits()(k) - margin)) {
+            reach_failure_joint_ = static_cast<int>(j);
           }
         }
-        if (reach_failure_joint_ < 0 && ik != Status::Ok) {
+        if (reach_failure_joint_ < 0 && !(result.kick_position_error <= config_.max_kick_foot_error / Scalar(4))) {
           reach_failure_joint_ = 3;  // beyond the leg's length: the knee
         }
         reach_failure_time_ = t;
@@ -371,27 +380,41 @@ class KickEngine {
     }
     return Status::Unreachable;
   }
+  /// The COM IK run to convergence (at most 10 solves) from q; the last result.
+  nao::ComIkResult<Scalar> solvePosture(const nao::ComIkDemand<Scalar>& demand, VectorX& q) noexcept {
+    nao::ComIkResult<Scalar> result;
+    for (int i = 0; i < 10; ++i) {
+      if (ik_.solve(model_, workspace_, demand, q, result) == Status::Ok) {
+        break;
+      }
+    }
+    return result;
+  }
 
   /// The demanded ZMP: from the stance's COM (between the feet) into the sole, held, back (Wenk & Röfer 2014,
   /// Sect. 3: ZMP moved into the support sole before the kick), with cosine blends.
   void buildPlan() noexcept {
     const Vector2 home = stance_com_.template head<2>();
-    const Scalar ts = config_.shift_duration;
-    const Scalar tk = ts + kick_duration_;
-    const Scalar tr = tk + config_.return_duration;
+    const Scalar tr = config_.shift_duration + kick_duration_ + config_.return_duration;
     plan_length_ = std::min<Eigen::Index>(plan_.cols(), cyclesOf(tr + config_.settle_duration) + 1);
     for (Eigen::Index k = 0; k < plan_.cols(); ++k) {
-      const Scalar t = static_cast<Scalar>(k) * dt_;
-      Scalar s = Scalar(0);
-      if (t < ts) {
-        s = blend(t / ts);
-      } else if (t < tk) {
-        s = Scalar(1);
-      } else if (t < tr) {
-        s = Scalar(1) - blend((t - tk) / config_.return_duration);
-      }
-      plan_.col(k) = home + s * (target_zmp_ - home);
+      plan_.col(k) = home + shiftFraction(static_cast<Scalar>(k) * dt_) * (target_zmp_ - home);
     }
+  }
+  /// The torso orientation demanded: `fraction` of the forward lean and of the lean towards the support side.
+  Eigen::Matrix<Scalar, 3, 3> leanedTorso(Scalar fraction) const noexcept {
+    const Scalar towards_support = config_.kick_foot == KickFoot::Right ? Scalar(-1) : Scalar(1);  // about x
+    return nao::detail::rotX(towards_support * fraction * config_.kick_torso_roll) *
+           nao::detail::rotY(fraction * config_.kick_torso_pitch);
+  }
+  /// 0 in double support, 1 while the kick foot is up, cosine blends between (the ZMP plan and the torso lean).
+  Scalar shiftFraction(Scalar t) const noexcept {
+    const Scalar ts = config_.shift_duration;
+    const Scalar tk = ts + kick_duration_;
+    if (t < ts) return blend(t / ts);
+    if (t < tk) return Scalar(1);
+    if (t < tk + config_.return_duration) return Scalar(1) - blend((t - tk) / config_.return_duration);
+    return Scalar(0);
   }
   static Scalar blend(Scalar x) noexcept {
     return (Scalar(1) - std::cos(Scalar(EIGEN_PI) * x)) / Scalar(2);
@@ -495,8 +518,10 @@ class KickEngine {
     }
     telemetry_.demanded_kick_foot = position;
 
+    telemetry_.torso_lean = shiftFraction(t);
     nao::ComIkDemand<Scalar> demand;
     demand.com << com_demand, stance_com_.z();
+    demand.sole_R_torso = leanedTorso(telemetry_.torso_lean);
     demand.sole_X_kick_sole.rotation.setIdentity();
     demand.sole_X_kick_sole.translation = position;
     nao::ComIkResult<Scalar> result;
@@ -559,6 +584,7 @@ class KickEngine {
       const Scalar s = blend(std::min(Scalar(1), elapsed / half));
       nao::ComIkDemand<Scalar> demand;
       demand.com << abort_com_, stance_com_.z();
+      demand.sole_R_torso = leanedTorso(telemetry_.torso_lean);
       demand.sole_X_kick_sole.rotation.setIdentity();
       demand.sole_X_kick_sole.translation = abort_foot_ + s * (geometry_.start - abort_foot_);
       telemetry_.demanded_kick_foot = demand.sole_X_kick_sole.translation;
@@ -610,6 +636,8 @@ class KickEngine {
   int reach_failure_joint_ = -1;
   Scalar reach_failure_time_ = Scalar(0);
   VectorX predicted_;
+  VectorX reach_q_;
+  std::array<Eigen::Index, 6> kick_columns_{};
   Vector3 abort_foot_ = Vector3::Zero();
   Vector2 abort_com_ = Vector2::Zero();
   bool foot_down_ = true;
