@@ -54,6 +54,8 @@ kickdyn_add_test(test_com_ik test_com_ik.cpp)
 kickdyn_add_test(test_kinematics_allocation test_kinematics_allocation.cpp)
 # --- estimation (engine issue) ---
 kickdyn_add_test(test_kalman_filter test_kalman_filter.cpp)
+kickdyn_add_test(test_joint_motion_estimator test_joint_motion_estimator.cpp)
+kickdyn_add_test(test_estimation_allocation test_estimation_allocation.cpp)
 # --- engine (engine issue) ---
 # Written, not yet registered (not yet compiled to the end; the default kick is still refused by start(), see
 # docs/engine.md "State of this part"): test_kick_engine.cpp, test_engine_allocation.cpp.

@@ -1,5 +1,5 @@
-// Tests of the joint-motion estimator on the NAO model: the gyro measurement model against finite differences of
-// the torso orientation; recovery of the known motion of a simulated delayed plant with seeded noise (2- and
+// Tests of the joint-motion estimator on the NAO model: the gyro measurement model and its angle derivative against
+// finite differences of the torso orientation and of the model; recovery of the known motion of a simulated delayed plant with seeded noise (2- and
 // 3-axis gyro); the gyro's improvement of the support leg's rates; float vs double; bad sensor values without any
 // influence; the run-time command delay; configuration checks.
 #include <catch2/catch.hpp>
@@ -35,21 +35,39 @@ VectorX<Scalar> middlePose(const JointMotionEstimatorConfig& config) {
   return q;
 }
 
-// Smooth true joint motion: θ(t) = θ_mid + a sin(w t + φ), per coordinate.
+// Smooth true joint motion from rest: θ(t) = θ_mid + a s(t) sin(w t + φ) per coordinate, with the quintic
+// smoothstep s rising from 0 (t ≤ 0) to 1 (t ≥ ramp) so that position, rate and acceleration are continuous.
 struct Motion {
   Eigen::VectorXd mid, amplitude, omega, phase;
-  double angle(Eigen::Index c, double t) const { return mid(c) + amplitude(c) * std::sin(omega(c) * t + phase(c)); }
+  double ramp = 1.0;  // [s]
+  // s, ṡ, s̈ at t
+  Eigen::Vector3d envelope(double t) const {
+    if (t <= 0.0) return Eigen::Vector3d::Zero();
+    if (t >= ramp) return Eigen::Vector3d(1.0, 0.0, 0.0);
+    const double u = t / ramp;
+    return Eigen::Vector3d(u * u * u * (10.0 - 15.0 * u + 6.0 * u * u),
+                           30.0 * u * u * (1.0 - u) * (1.0 - u) / ramp,
+                           60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (ramp * ramp));
+  }
+  double angle(Eigen::Index c, double t) const {
+    return mid(c) + amplitude(c) * envelope(t)(0) * std::sin(omega(c) * t + phase(c));
+  }
   double rate(Eigen::Index c, double t) const {
-    return amplitude(c) * omega(c) * std::cos(omega(c) * t + phase(c));
+    const Eigen::Vector3d s = envelope(t);
+    const double x = omega(c) * t + phase(c);
+    return amplitude(c) * (s(1) * std::sin(x) + s(0) * omega(c) * std::cos(x));
   }
   double acceleration(Eigen::Index c, double t) const {
-    return -amplitude(c) * omega(c) * omega(c) * std::sin(omega(c) * t + phase(c));
+    const Eigen::Vector3d s = envelope(t);
+    const double x = omega(c) * t + phase(c);
+    const double w = omega(c);
+    return amplitude(c) * (s(2) * std::sin(x) + 2.0 * s(1) * w * std::cos(x) - s(0) * w * w * std::sin(x));
   }
 };
 
 Motion makeMotion(const JointMotionEstimatorConfig& config, unsigned seed) {
   const auto n = static_cast<Eigen::Index>(config.lower_limits.size());
-  Motion motion{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n)};
+  Motion motion{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), 1.0};
   std::mt19937 random(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (Eigen::Index c = 0; c < n; ++c) {
@@ -109,6 +127,25 @@ TEMPLATE_TEST_CASE("the support-leg gyro model equals finite differences of the 
         }
         const double tolerance = std::is_same<Scalar, float>::value ? 2e-5 : 1e-7;
         CHECK_THAT((imu_J_leg.template cast<double>() * leg_rates).eval(), IsApprox(omega_fd, tolerance, tolerance));
+
+        // ∂ω/∂θ_leg at these rates against central differences of imu_J_leg(θ) θ̇ (double model), per leg angle.
+        const SupportLegGyroModel<double, 6> gyro_model_d(model, leg_config.sole_link, config.imu_link,
+                                                          leg_config.joint_names);
+        Eigen::Matrix<Scalar, 3, 6> domega_dtheta;
+        gyro_model.angleJacobian(imu_J_leg, leg_rates.cast<Scalar>(), domega_dtheta);
+        for (int j = 0; j < 6; ++j) {
+          const double step = 1e-5;
+          Eigen::VectorXd q_plus = q, q_minus = q;
+          q_plus(gyro_model.coordinate(j)) += step;
+          q_minus(gyro_model.coordinate(j)) -= step;
+          Eigen::Matrix<double, 3, 6> j_plus, j_minus;
+          REQUIRE(gyro_model_d.compute(model, workspace, q_plus, j_plus) == Status::Ok);
+          REQUIRE(gyro_model_d.compute(model, workspace, q_minus, j_minus) == Status::Ok);
+          const Eigen::Vector3d derivative_fd = (j_plus - j_minus) * leg_rates / (2.0 * step);
+          const double derivative_tolerance = std::is_same<Scalar, float>::value ? 1e-5 : 1e-8;
+          CHECK_THAT(Eigen::Vector3d(domega_dtheta.col(j).template cast<double>()),
+                     IsApprox(derivative_fd, derivative_tolerance, derivative_tolerance));
+        }
       }
     }
   }
@@ -131,7 +168,10 @@ namespace {
 // A plant whose joints follow the commands `delay` cycles late plus a constant offset per joint and, on the first
 // leg's joints, an optional slow sag a·sin(2π·0.5 Hz·t) that the commands do not contain; angles measured with
 // seeded noise, the gyro reporting the true torso rate of the first leg (the support leg) with seeded noise. Truth
-// is computed in double.
+// is computed in double. The motion starts from rest (continuous rate and acceleration): an earlier version let
+// the plant stand still and then jump to full speed when the first command arrived, a 2.4 rad/s step of the
+// command–joint difference that no joint can make and that Wenk's process noise (σ_vel 1.7e-7 rad/s per cycle)
+// rules out.
 struct PlantOptions {
   int gyro_axes = 3;
   bool gyro_to_estimator = true;  // false: the estimator gets a NaN gyro (rejected), i.e. joint angles only
@@ -190,8 +230,8 @@ PlantErrors runPlant(JointMotionEstimatorConfig config, const PlantOptions& opti
       command(c) = static_cast<Scalar>(motion.angle(c, now) - offset(c));
       const double sag = sag_scale(c) * std::sin(sag_omega * reached);
       true_q(c) = motion.angle(c, reached) + sag;
-      true_qd(c) = moving ? motion.rate(c, reached) + sag_scale(c) * sag_omega * std::cos(sag_omega * reached) : 0.0;
-      true_qdd(c) = moving ? motion.acceleration(c, reached) - sag_omega * sag_omega * sag : 0.0;
+      true_qd(c) = motion.rate(c, reached) + (moving ? sag_scale(c) * sag_omega * std::cos(sag_omega * reached) : 0.0);
+      true_qdd(c) = motion.acceleration(c, reached) - (moving ? sag_omega * sag_omega * sag : 0.0);
       measured(c) = static_cast<Scalar>(true_q(c) + angle_noise(random));
     }
     Eigen::Matrix<double, 3, 6> imu_J_leg;
@@ -248,25 +288,36 @@ TEMPLATE_TEST_CASE("estimates converge to the true motion of a delayed, offset p
   const JointMotionEstimatorConfig config = nao::jointMotionEstimatorConfig(nao::Version::V5, model);
   // Wenk's process noise, the NAO's delay (3 cycles) and cycle (10 ms); every joint moves sinusoidally with
   // amplitude up to 20 % of its range at 2–6 rad/s. The offset is learnt within the first cycles (large initial
-  // variance); the rest of the error is the O(T²) error of the central differences and the sensor noise.
+  // variance); the rest of the error is the O(T⁴) error of the five-point differences and the sensor noise
+  // (σ_angle = 7.6e-4 rad). Tolerances: about 3× the worst errors measured (double and float alike).
   for (const int axes : {3, 2}) {
     PlantOptions options;
     options.gyro_axes = axes;
     const PlantErrors errors = runPlant<TestType>(config, options);
     INFO(axes << "-axis gyro, worst over cycles 400..599: angle " << errors.worst_angle << " rad, rate "
               << errors.worst_rate << " rad/s, acceleration " << errors.worst_acceleration << " rad/s²");
+    // In float the second difference itself rounds: ε |θ| (1 + 16 + 30 + 16 + 1) / (12 T²), |θ| ≤ 2.1 rad.
+    const double rounding = std::is_same<TestType, float>::value
+                                ? 64.0 / 12.0 * 1.2e-7 * 2.1 / (config.cycle_time * config.cycle_time)
+                                : 0.0;
     CHECK(errors.not_ok == 0);
-    CHECK(errors.worst_angle < 2e-3);
-    CHECK(errors.worst_rate < 2e-2);
-    CHECK(errors.worst_acceleration < 0.3);
+    CHECK(errors.worst_angle < 1e-3);
+    CHECK(errors.worst_rate < 1e-3);
+    CHECK(errors.worst_acceleration < 1e-3 + rounding);
   }
 }
 
 TEMPLATE_TEST_CASE("the gyro improves the support leg's rate estimate", "[estimation]", float, double) {
   const Model<double> model(nao::description(nao::Version::V5), "l_sole");
-  const JointMotionEstimatorConfig config = nao::jointMotionEstimatorConfig(nao::Version::V5, model);
+  JointMotionEstimatorConfig config = nao::jointMotionEstimatorConfig(nao::Version::V5, model);
   // The support leg sags by 0.02 rad at 0.5 Hz beyond its commands (peak rate error 0.06 rad/s): the joint
-  // angles see it only through their noise, the gyro sees three combinations of the rates directly.
+  // angles see it only through their noise, the gyro sees three combinations of the rates directly. A filter can
+  // only follow a deviation its process model admits: the sag's acceleration changes by up to 6e-3 rad/s² per
+  // cycle, Wenk's σ_acc (8.7e-9 rad/s² per cycle) models the difference as constant, and with his gyro σ
+  // (1.7e-5 rad/s) such a mismatch drives the filter away. So this case uses σ_acc = 6e-3 rad/s² per cycle and a
+  // gyro σ of 1e-3 rad/s (our choice, not a NAO figure).
+  config.acceleration_stddev = 6e-3;
+  config.gyro_stddev = 1e-3;
   PlantOptions options;
   options.sag_amplitude = 0.02;
   options.cycles = 800;
@@ -288,7 +339,6 @@ TEST_CASE("float and double estimators agree on the same plant", "[estimation]")
   const Model<double> model(nao::description(nao::Version::V5), "l_sole");
   const JointMotionEstimatorConfig config = nao::jointMotionEstimatorConfig(nao::Version::V5, model);
   PlantOptions options;
-  options.sag_amplitude = 0.02;
   const PlantErrors in_float = runPlant<float>(config, options);
   const PlantErrors in_double = runPlant<double>(config, options);
   REQUIRE(in_float.rates.size() == in_double.rates.size());

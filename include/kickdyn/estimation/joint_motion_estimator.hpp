@@ -4,15 +4,16 @@
 ///
 /// The measured angles are too noisy to differentiate, so the commanded motion (θ_c, θ̇_c, θ̈_c) is differentiated
 /// instead: the commands pass a delay buffer of `command_delay_cycles` so that θ_c is the command that reaches the
-/// joint now, and θ̇_c, θ̈_c are central differences around it (the buffer holds the command after it too; with
-/// delay 0 backward differences are used). Kalman filters estimate only the difference between actual and commanded
+/// joint now, and θ̇_c, θ̈_c are central differences around it (the buffer holds the commands after it too:
+/// five-point stencils for a delay ≥ 2, three points for 1, backward differences for 0). Kalman filters estimate only the difference between actual and commanded
 /// motion, d = (Δθ, Δθ̇, Δθ̈), modelled per joint as constant acceleration driven by small white noise:
 ///   d ← F d + w,  F = [1 T T²/2; 0 1 T; 0 0 1],  Q = diag(σ_pos², σ_vel², σ_acc²)  (per cycle),
 /// measured by z = θ_measured − θ_c = [1 0 0] d + v, v ~ N(0, r). Every joint outside the two legs has its own
 /// 3-state filter; each leg has one combined 3L-state filter (joint i at rows 3i..3i+2) so that the gyro of the IMU
 /// link can correct the rates of the current support leg:
-///   ω_gyro − J θ̇_c,leg = J Δθ̇_leg + v_gyro,  J = imu_J_leg(θ_c + Δθ)   (see support_leg_gyro_model.hpp),
-/// using the gyro's first two axes (NAO V4) or all three (V5/V6). The estimate is θ = θ_c + Δθ, θ̇ = θ̇_c + Δθ̇,
+///   ω_gyro − J θ̇_c,leg + D Δθ̂_leg = D Δθ_leg + J Δθ̇_leg + v_gyro,  J = imu_J_leg(θ̂),  D = ∂ω/∂θ_leg at θ̂̇
+/// (an extended-filter update linearised at the estimate, see support_leg_gyro_model.hpp), using the gyro's first
+/// two axes (NAO V4) or all three (V5/V6). The estimate is θ = θ_c + Δθ, θ̇ = θ̇_c + Δθ̇,
 /// θ̈ = θ̈_c + Δθ̈. A coordinate that belongs to both legs (the NAO's single HipYawPitch motor) is reported from the
 /// support leg's filter.
 ///
@@ -145,7 +146,6 @@ class JointMotionEstimator {
     q_ = VectorX::Zero(n);
     qd_ = VectorX::Zero(n);
     qdd_ = VectorX::Zero(n);
-    linearisation_q_ = VectorX::Zero(n);
     accepted_.assign(static_cast<std::size_t>(n), false);
     resetFilters();
   }
@@ -217,7 +217,7 @@ class JointMotionEstimator {
       }
     }
 
-    gyro_used_ = updateWithGyro(gyro, measured);
+    gyro_used_ = updateWithGyro(gyro);
     all_used = all_used && gyro_used_;
     composeEstimate();
     return all_used ? Status::Ok : Status::SensorRejected;
@@ -331,11 +331,23 @@ class JointMotionEstimator {
     }
   }
 
-  // Central differences around the command that reaches the joints now (backward differences with delay 0).
+  // Central differences around the command that reaches the joints now, from the commands before and after it in
+  // the buffer (backward differences with delay 0).
   void computeCommandedMotion() noexcept {
     const int d = buffer_.delay();
     const Scalar t = cycle_time_;
-    if (d >= 1) {
+    if (d >= 2) {
+      // Five-point stencils (error O(T⁴)): the commanded rate is the base of the gyro's residual, and the O(T²)
+      // error of three points (a ω³ T²/6, up to 3e-3 rad/s on the NAO) is 200 gyro σ of Wenk's filter.
+      const auto before2 = buffer_.ago(d + 2);
+      const auto before1 = buffer_.ago(d + 1);
+      const auto after1 = buffer_.ago(d - 1);
+      const auto after2 = buffer_.ago(d - 2);
+      commanded_q_ = buffer_.ago(d);
+      commanded_qd_ = (before2 - Scalar(8) * before1 + Scalar(8) * after1 - after2) / (Scalar(12) * t);
+      commanded_qdd_ = (Scalar(16) * (before1 + after1) - before2 - after2 - Scalar(30) * commanded_q_) /
+                       (Scalar(12) * t * t);
+    } else if (d == 1) {
       commanded_q_ = buffer_.ago(d);
       commanded_qd_ = (buffer_.ago(d - 1) - buffer_.ago(d + 1)) / (Scalar(2) * t);
       commanded_qdd_ = (buffer_.ago(d - 1) - Scalar(2) * buffer_.ago(d) + buffer_.ago(d + 1)) / (t * t);
@@ -346,8 +358,12 @@ class JointMotionEstimator {
     }
   }
 
-  // True if the gyro was used (it is never used for a non-finite or out-of-range value).
-  bool updateWithGyro(const Eigen::Ref<const Vector3>& gyro, const Eigen::Ref<const VectorX>& measured) noexcept {
+  // True if the gyro was used (it is never used for a non-finite or out-of-range value). An extended-filter
+  // update: ω = imu_J_leg(θ) θ̇ linearised at the estimate (θ̂, θ̂̇) in both the angles and the rates,
+  //   ω_gyro − J θ̇_c + D Δθ̂ = D Δθ + J Δθ̇ + v,  J = imu_J_leg(θ̂),  D = ∂ω/∂θ at θ̂̇.
+  // Without D (J alone, as if J did not depend on the angles) an angle error e leaves a gyro residual D e that the
+  // precise gyro forces into the rates, which integrate into a larger e: the loop diverged on the simulated plant.
+  bool updateWithGyro(const Eigen::Ref<const Vector3>& gyro) noexcept {
     for (int axis = 0; axis < gyro_axes_; ++axis) {
       if (!isFinite(gyro(axis)) || gyro(axis) > gyro_range_ || gyro(axis) < -gyro_range_) {
         return false;
@@ -355,41 +371,36 @@ class JointMotionEstimator {
     }
     composeEstimate();
     const auto& gyro_model = gyro_models_[static_cast<std::size_t>(support_leg_)];
-    // J is linearised at the measured leg angles (unbiased), not at the estimate: at the estimate an angle error
-    // e gives a residual (J(θ) − J(θ + e)) θ̇_c that the precise gyro turns into a rate error, which integrates into
-    // a larger e (a loop through the linearisation point that the simulated plant showed to diverge with 2 axes).
-    linearisation_q_ = q_;
-    bool leg_measured = true;
-    for (int i = 0; i < kLegCoordinates; ++i) {
-      leg_measured = leg_measured && accepted_[static_cast<std::size_t>(gyro_model.coordinate(i))];
-    }
-    if (leg_measured) {
-      for (int i = 0; i < kLegCoordinates; ++i) {
-        linearisation_q_(gyro_model.coordinate(i)) = measured(gyro_model.coordinate(i));
-      }
-    }
     GyroJacobian imu_J_leg;
-    if (gyro_model.compute(model_, workspace_, linearisation_q_, imu_J_leg) != Status::Ok) {
+    if (gyro_model.compute(model_, workspace_, q_, imu_J_leg) != Status::Ok) {
       return false;
     }
+    auto& filter = leg_filters_[static_cast<std::size_t>(support_leg_)];
     Eigen::Matrix<Scalar, kLegCoordinates, 1> commanded_rates;
+    Eigen::Matrix<Scalar, kLegCoordinates, 1> estimated_rates;
+    Eigen::Matrix<Scalar, kLegCoordinates, 1> angle_differences;
     for (int i = 0; i < kLegCoordinates; ++i) {
-      commanded_rates(i) = commanded_qd_(gyro_model.coordinate(i));
+      const Eigen::Index c = gyro_model.coordinate(i);
+      commanded_rates(i) = commanded_qd_(c);
+      estimated_rates(i) = qd_(c);
+      angle_differences(i) = filter.state()(3 * i);
     }
-    const Vector3 residual = gyro - imu_J_leg * commanded_rates;
+    GyroJacobian domega_dtheta;
+    gyro_model.angleJacobian(imu_J_leg, estimated_rates, domega_dtheta);
+    const Vector3 z = gyro - imu_J_leg * commanded_rates + domega_dtheta * angle_differences;
     Eigen::Matrix<Scalar, 3, kLegStates> h = Eigen::Matrix<Scalar, 3, kLegStates>::Zero();
     for (int i = 0; i < kLegCoordinates; ++i) {
+      h.col(3 * i) = domega_dtheta.col(i);
       h.col(3 * i + 1) = imu_J_leg.col(i);
     }
-    auto& filter = leg_filters_[static_cast<std::size_t>(support_leg_)];
     if (gyro_axes_ == 2) {
-      const Eigen::Matrix<Scalar, 2, 1> z = residual.template head<2>();
+      const Eigen::Matrix<Scalar, 2, 1> z2 = z.template head<2>();
       const Eigen::Matrix<Scalar, 2, kLegStates> h2 = h.template topRows<2>();
       const Eigen::Matrix<Scalar, 2, 2> r2 = gyro_variance_ * Eigen::Matrix<Scalar, 2, 2>::Identity();
-      return filter.update(z, h2, r2) == Status::Ok;
+      return filter.update(z2, h2, r2) == Status::Ok;
     }
     const Eigen::Matrix<Scalar, 3, 3> r3 = gyro_variance_ * Eigen::Matrix<Scalar, 3, 3>::Identity();
-    return filter.update(residual, h, r3) == Status::Ok;
+    return filter.update(z, h, r3) == Status::Ok;
   }
 
   // θ = θ_c + Δθ (and rates), each coordinate from its owning filter.
@@ -413,7 +424,7 @@ class JointMotionEstimator {
   Model<Scalar> model_;
   Workspace<Scalar> workspace_;
   JointMotionEstimatorConfig config_;
-  CommandDelayBuffer<Scalar, kMaxDelay + 1> buffer_;
+  CommandDelayBuffer<Scalar, kMaxDelay + 2> buffer_;  // two commands beyond the delayed one for the stencils
   std::array<SupportLegGyroModel<Scalar, kLegCoordinates>, 2> gyro_models_;
   std::array<KalmanFilter<Scalar, kLegStates>, 2> leg_filters_;
   std::vector<KalmanFilter<Scalar, 3>, Eigen::aligned_allocator<KalmanFilter<Scalar, 3>>> joint_filters_;
@@ -450,7 +461,6 @@ class JointMotionEstimator {
   VectorX q_;
   VectorX qd_;
   VectorX qdd_;
-  VectorX linearisation_q_;  // where imu_J_leg is evaluated: q_ with the measured support-leg angles
 };
 
 }  // namespace kickdyn

@@ -9,6 +9,11 @@
 /// link's frame, in which the gyro reports (x, y, z) [rad/s]; where on the link the gyro sits does not matter for
 /// an angular velocity. Column i belongs to the i-th configured leg joint (its coordinate). Any Model root works:
 /// the axes come from the Model's forward kinematics in the root frame.
+///
+/// The measurement is not linear in the angles: angleJacobian() gives ∂ω_imu/∂θ_leg at given rates, which an
+/// extended Kalman filter needs besides imu_J_leg = ∂ω_imu/∂θ̇_leg. Turning joint j by dθ turns every axis beyond
+/// it (seen from the sole) and the IMU frame itself about J_j; in the IMU frame only the axes between the sole and
+/// joint j appear to move: ∂ω_imu/∂θ_j = Σ_{i between the sole and j} (J_i × J_j) θ̇_i.
 #pragma once
 
 #include "kickdyn/config.hpp"
@@ -67,6 +72,10 @@ class SupportLegGyroModel {
         }
       }
       named[static_cast<std::size_t>(*body)] = true;
+      // Position along the path from the sole: the sole's side first, deepest (nearest the sole) first, then the
+      // IMU's side from the common ancestor down.
+      const int depth = depthOf(model, *body);
+      path_key_[static_cast<std::size_t>(i)] = sole_side ? -depth : kSideOffset + depth;
       bodies_[static_cast<std::size_t>(i)] = *body;
       coordinates_[static_cast<std::size_t>(i)] = joint.coordinate;
       column_scale_[static_cast<std::size_t>(i)] = (imu_side ? Scalar(1) : Scalar(-1)) * joint.multiplier;
@@ -77,6 +86,21 @@ class SupportLegGyroModel {
         throw std::invalid_argument(where + "joint '" + model.body(b).joint_name +
                                     "' on the path is missing from the leg's joint names");
       }
+    }
+  }
+
+  /// ∂ω_imu/∂θ_leg [rad/s per rad] at the leg rates `leg_rates` [rad/s], from imu_J_leg at the same angles.
+  // Wenk & Röfer 2014, Sect. 3.1 (the gyro measurement, linearised in the angles for the extended filter)
+  void angleJacobian(const Jacobian& imu_J_leg, const Eigen::Ref<const Eigen::Matrix<Scalar, kLegCoordinates, 1>>& leg_rates,
+                     Jacobian& domega_dtheta) const noexcept {
+    for (int j = 0; j < kLegCoordinates; ++j) {
+      Eigen::Matrix<Scalar, 3, 1> column = Eigen::Matrix<Scalar, 3, 1>::Zero();
+      for (int i = 0; i < kLegCoordinates; ++i) {
+        if (path_key_[static_cast<std::size_t>(i)] < path_key_[static_cast<std::size_t>(j)]) {
+          column += leg_rates(i) * imu_J_leg.col(i).cross(imu_J_leg.col(j));
+        }
+      }
+      domega_dtheta.col(j) = column;
     }
   }
 
@@ -104,6 +128,17 @@ class SupportLegGyroModel {
   }
 
  private:
+  static constexpr int kSideOffset = 1 << 20;  // larger than any depth
+
+  static int depthOf(const Model<Scalar>& model, Eigen::Index body) {
+    int depth = 0;
+    while (body > 0) {
+      ++depth;
+      body = model.body(body).parent;
+    }
+    return depth;
+  }
+
   static std::vector<bool> ancestorsOrSelf(const Model<Scalar>& model, Eigen::Index body) {
     std::vector<bool> marked(static_cast<std::size_t>(model.numBodies()), false);
     while (body > 0) {
@@ -118,6 +153,7 @@ class SupportLegGyroModel {
   std::array<Eigen::Index, static_cast<std::size_t>(kLegCoordinates)> bodies_{};
   std::array<Eigen::Index, static_cast<std::size_t>(kLegCoordinates)> coordinates_{};
   std::array<Scalar, static_cast<std::size_t>(kLegCoordinates)> column_scale_{};
+  std::array<int, static_cast<std::size_t>(kLegCoordinates)> path_key_{};  // smaller = nearer the sole
 };
 
 }  // namespace kickdyn
