@@ -9,7 +9,10 @@
 #include "support/approx.hpp"
 #include "support/random_tree.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+#include <vector>
 
 using kickdyn::test::IsApprox;
 using kickdyn::test::TreeShape;
@@ -121,6 +124,71 @@ TEST_CASE("model structure: topological order, merged fixed joints, coordinates"
   CHECK_FALSE(coupled.linkIndex("no_such_link").has_value());
   CHECK_THROWS_AS(kickdyn::Model<double>(robot, "no_such_link"), std::invalid_argument);
   CHECK_THROWS_WITH(kickdyn::Model<double>(robot, "no_such_link"), Catch::Contains("no_such_link"));
+}
+
+TEST_CASE("dynamics frames: same origins, axes, masses and inertias as the body frames", "[model]") {
+  // The dynamics frames' own chain (parent_R_frame Rz(multiplier q + offset), parent_p_frame) against the body frames
+  // of computeForwardKinematics: equal origins, z along ± the joint axis, equal sole-frame COM and inertia.
+  for (bool axis_aligned : {false, true}) {
+    for (TreeShape shape : {TreeShape::Chain, TreeShape::Binary, TreeShape::Humanoid, TreeShape::RandomRecursive}) {
+      kickdyn::test::RandomTreeOptions options;
+      options.shape = shape;
+      options.links = 12;
+      options.with_mimic = true;
+      options.axis_aligned = axis_aligned;
+      const auto robot = kickdyn::test::randomTree(31 + static_cast<std::uint32_t>(shape), options);
+      INFO(robot.name << (axis_aligned ? " axis-aligned" : ""));
+      const kickdyn::Model<double> model(robot, "link4");
+      kickdyn::Workspace<double> workspace(model);
+      const Eigen::VectorXd q = kickdyn::test::randomMotion(8, model.numCoordinates()).q;
+      REQUIRE(kickdyn::computeForwardKinematics(model, workspace, q) == kickdyn::Status::Ok);
+      std::vector<Eigen::Matrix3d> sole_R(static_cast<std::size_t>(model.numBodies()), Eigen::Matrix3d::Identity());
+      std::vector<Eigen::Vector3d> sole_p(static_cast<std::size_t>(model.numBodies()), Eigen::Vector3d::Zero());
+      std::vector<double> subtree_mass(static_cast<std::size_t>(model.numBodies()), 0.0);
+      int aligned = 0;
+      for (Eigen::Index i = 1; i < model.numBodies(); ++i) {
+        const auto& frame = model.dynamicsFrame(i);
+        const auto& body = model.body(i);
+        const auto k = static_cast<std::size_t>(i);
+        const auto parent = static_cast<std::size_t>(frame.parent);
+        CHECK(frame.parent == body.parent);
+        const double angle = frame.multiplier * q(frame.coordinate) + frame.offset;
+        sole_R[k] = sole_R[parent] * frame.parent_R_frame *
+                    Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        sole_p[k] = sole_p[parent] + sole_R[parent] * frame.parent_p_frame;
+        const auto& state = workspace.bodies[k];
+        const double sign = frame.multiplier / body.multiplier;
+        CHECK(std::abs(sign) == 1.0);
+        CHECK(frame.offset == sign * body.offset);
+        CHECK_THAT(sole_p[k], IsApprox(state.sole_p_body, 1e-12));
+        CHECK_THAT(Eigen::Vector3d(sole_R[k].col(2)), IsApprox(Eigen::Vector3d(sign * state.sole_R_body.col(2)), 1e-12));
+        CHECK(frame.mass == body.mass);
+        const Eigen::Vector3d com = state.sole_p_body + state.sole_R_body * body.com;
+        CHECK_THAT(Eigen::Vector3d(sole_p[k] + sole_R[k] * frame.first_moment / std::max(frame.mass, 1e-300)),
+                   IsApprox(frame.mass > 0 ? com : sole_p[k], 1e-12));
+        const Eigen::Matrix3d about_com_sole =
+            state.sole_R_body * body.inertia_about_com * state.sole_R_body.transpose();
+        const Eigen::Vector3d c = frame.mass > 0 ? Eigen::Vector3d(frame.first_moment / frame.mass)
+                                                 : Eigen::Vector3d::Zero();
+        const Eigen::Matrix3d frame_about_com =
+            frame.rotational_inertia.matrix() - frame.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+        CHECK_THAT(Eigen::Matrix3d(sole_R[k] * frame_about_com * sole_R[k].transpose()), IsApprox(about_com_sole, 1e-12));
+        if (frame.axis_in_parent != kickdyn::AxisInParent::Oblique) {
+          ++aligned;
+          CHECK(frame.parent_R_frame.cwiseAbs().sum() == 3.0);
+          CHECK(frame.parent_R_frame.minCoeff() == 0.0);
+        }
+      }
+      for (Eigen::Index i = model.numBodies() - 1; i >= 1; --i) {
+        const auto k = static_cast<std::size_t>(i);
+        subtree_mass[k] += model.dynamicsFrame(i).mass;
+        CHECK(model.dynamicsFrame(i).subtree_mass == Approx(subtree_mass[k]).epsilon(1e-14));
+        subtree_mass[static_cast<std::size_t>(model.dynamicsFrame(i).parent)] += subtree_mass[k];
+      }
+      // Every joint of an axis-aligned tree gets a permutation frame; random axes give none.
+      CHECK(aligned == (axis_aligned ? model.numJoints() : 0));
+    }
+  }
 }
 
 TEMPLATE_TEST_CASE("float models follow the double model", "[model]", float, double) {

@@ -5,6 +5,7 @@
 #include "kickdyn/spatial/inertia.hpp"
 #include "kickdyn/spatial/motion.hpp"
 #include "kickdyn/spatial/sin_cos.hpp"
+#include "kickdyn/spatial/symmetric_matrix3.hpp"
 #include "kickdyn/spatial/transform.hpp"
 #include "support/approx.hpp"
 
@@ -95,6 +96,35 @@ TEMPLATE_TEST_CASE("spatial inertia: product, COM form, rate", "[spatial]", floa
     const Eigen::Matrix<TestType, 6, 6> rate_matrix =
         kickdyn::crossForceMatrix(v) * inertia.matrix() - inertia.matrix() * kickdyn::crossMotionMatrix(v);
     CHECK_THAT(inertia.rate(v).matrix(), IsApprox(rate_matrix, tol));
+  }
+}
+
+TEMPLATE_TEST_CASE("symmetric 3x3: product, rotations, shift of the reference point", "[spatial]", float, double) {
+  using kickdyn::test::IsApprox;
+  using Matrix3 = Eigen::Matrix<TestType, 3, 3>;
+  using Vector3 = Eigen::Matrix<TestType, 3, 1>;
+  RandomSpatial<TestType> random;
+  const TestType tol = kickdyn::test::epsilons<TestType>(200);
+  for (int trial = 0; trial < 10; ++trial) {
+    const auto inertia = random.inertia();
+    const auto m = kickdyn::SymmetricMatrix3<TestType>::fromMatrix(inertia.rotational);
+    CHECK_THAT(m.matrix(), IsApprox(inertia.rotational, tol));
+    const Vector3 x = random.vector3();
+    CHECK_THAT((m * x).eval(), IsApprox((inertia.rotational * x).eval(), tol));
+    const TestType angle = static_cast<TestType>(3.0 * random.uniform(random.rng));
+    const TestType c = std::cos(angle);
+    const TestType s = std::sin(angle);
+    const Matrix3 rz = kickdyn::rotationAbout(Vector3::UnitZ().eval(), angle);
+    CHECK_THAT(m.rotatedAboutZ(c, s, c * c - s * s, TestType(2) * c * s).matrix(),
+               IsApprox((rz * inertia.rotational * rz.transpose()).eval(), tol));
+    const Matrix3 r = random.transform().rotation;
+    CHECK_THAT(m.rotated(r).matrix(), IsApprox((r * inertia.rotational * r.transpose()).eval(), tol));
+    // Parallel axes: the same body's inertia about the point −r, from its COM form (Featherstone 2008, eq. (2.63)).
+    const Vector3 lever = random.vector3();
+    const auto moved = kickdyn::SpatialInertia<TestType>::fromCom(inertia.mass, (inertia.com() + lever).eval(),
+                                                                  inertia.inertiaAboutCom());
+    const Vector3 k = inertia.first_moment + (TestType(0.5) * inertia.mass) * lever;
+    CHECK_THAT(m.shifted(k, lever).matrix(), IsApprox(moved.rotational, tol));
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include "kickdyn/dynamics/zmp.hpp"
 #include "kickdyn/dynamics/zmp_derivatives.hpp"
+#include "kickdyn/robots/nao.hpp"
 // After config.hpp: the unsupported module needs Eigen/Core first.
 #include <unsupported/Eigen/AutoDiff>
 
@@ -60,6 +61,52 @@ kickdyn::test::RandomMotion supportedMotion(const kickdyn::Model<double>& model,
 
 double relativeError(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected) {
   return (actual - expected).cwiseAbs().maxCoeff() / std::max(1.0, expected.cwiseAbs().maxCoeff());
+}
+
+/// The Jacobians of computeZmp (the body-frame Newton–Euler pass, a different algorithm) by forward-mode AutoDiff.
+Jacobians autodiffJacobians(const kickdyn::RobotDescription& robot, const std::string& root,
+                            kickdyn::MimicHandling mimic, const kickdyn::test::RandomMotion& motion) {
+  using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
+  using DualVector = Eigen::Matrix<Dual, Eigen::Dynamic, 1>;
+  const kickdyn::Model<Dual> dual_model(robot, root, mimic);
+  kickdyn::Workspace<Dual> dual_workspace(dual_model);
+  const Eigen::Index n = dual_model.numCoordinates();
+  Jacobians ad{Eigen::MatrixXd(8, n), Eigen::MatrixXd(8, n), Eigen::MatrixXd(8, n)};
+  for (int which = 0; which < 3; ++which) {
+    for (Eigen::Index k = 0; k < n; ++k) {
+      DualVector q = motion.q.cast<Dual>(), qd = motion.qd.cast<Dual>(), qdd = motion.qdd.cast<Dual>();
+      DualVector& seeded = which == 0 ? q : (which == 1 ? qd : qdd);
+      seeded(k).derivatives()(0) = 1.0;
+      kickdyn::GroundWrench<Dual> wrench;
+      Eigen::Matrix<Dual, 2, 1> zmp;
+      REQUIRE(kickdyn::computeZmp(dual_model, dual_workspace, q, qd, qdd, kickdyn::ZmpSettings<Dual>{}, wrench, zmp) ==
+              Status::Ok);
+      Eigen::MatrixXd& column = which == 0 ? ad.dq : (which == 1 ? ad.dqd : ad.dqdd);
+      const kickdyn::ForceVector<Dual> w = wrench.spatial();
+      for (int r = 0; r < 6; ++r) {
+        column(r, k) = w(r).derivatives()(0);
+      }
+      column(6, k) = zmp(0).derivatives()(0);
+      column(7, k) = zmp(1).derivatives()(0);
+    }
+  }
+  return ad;
+}
+
+/// Analytic derivatives of `robot` rooted at `root` against AutoDiff of computeZmp, to `tolerance` per entry
+/// (absolute and relative).
+void checkAgainstAutoDiff(const kickdyn::RobotDescription& robot, const std::string& root,
+                          kickdyn::MimicHandling mimic, const kickdyn::test::RandomMotion& motion, double tolerance) {
+  const kickdyn::Model<double> model(robot, root, mimic);
+  kickdyn::Workspace<double> workspace(model);
+  kickdyn::ZmpDerivatives<double> derivatives(model);
+  REQUIRE(kickdyn::computeZmpDerivatives(model, workspace, motion.q, motion.qd, motion.qdd,
+                                         kickdyn::ZmpSettings<double>{}, derivatives) == Status::Ok);
+  const Jacobians j = analytic(derivatives);
+  const Jacobians ad = autodiffJacobians(robot, root, mimic, motion);
+  CHECK_THAT(j.dq, IsApprox(ad.dq, tolerance, tolerance));
+  CHECK_THAT(j.dqd, IsApprox(ad.dqd, tolerance, tolerance));
+  CHECK_THAT(j.dqdd, IsApprox(ad.dqdd, tolerance, tolerance));
 }
 
 }  // namespace
@@ -258,4 +305,46 @@ TEMPLATE_TEST_CASE("float derivatives follow the double derivatives", "[dynamics
   CHECK_THAT(actual.dwrench_dqd, IsApprox(expected.dwrench_dqd.template cast<TestType>().eval(), tol * scale(expected.dwrench_dqd)));
   CHECK_THAT(actual.dzmp_dq, IsApprox(expected.dzmp_dq.template cast<TestType>().eval(), tol * scale(expected.dzmp_dq)));
   CHECK_THAT(actual.dzmp_dqdd, IsApprox(expected.dzmp_dqdd.template cast<TestType>().eval(), tol));
+}
+
+TEST_CASE("axis-aligned trees (permutation dynamics frames): derivatives equal differences and AutoDiff",
+          "[dynamics][derivatives]") {
+  for (TreeShape shape : kShapes) {
+    kickdyn::test::RandomTreeOptions options;
+    options.shape = shape;
+    options.links = 11;
+    options.with_mimic = true;
+    options.axis_aligned = true;
+    const auto robot = kickdyn::test::randomTree(60 + static_cast<std::uint32_t>(shape), options);
+    for (kickdyn::MimicHandling mimic : {kickdyn::MimicHandling::Coupled, kickdyn::MimicHandling::Independent}) {
+      for (const std::string root : {"link0", "link7"}) {
+        INFO(robot.name << " rooted at " << root << (mimic == kickdyn::MimicHandling::Coupled ? " coupled" : ""));
+        const kickdyn::Model<double> model(robot, root, mimic);
+        const auto motion = supportedMotion(model, 21);
+        checkAgainstAutoDiff(robot, root, mimic, motion, 1e-11);
+        kickdyn::Workspace<double> workspace(model);
+        kickdyn::ZmpDerivatives<double> derivatives(model);
+        REQUIRE(kickdyn::computeZmpDerivatives(model, workspace, motion.q, motion.qd, motion.qdd,
+                                               kickdyn::ZmpSettings<double>{}, derivatives) == Status::Ok);
+        const Jacobians j = analytic(derivatives);
+        const auto fd_q = kickdyn::test::centralDifferenceJacobian(
+            [&](const Eigen::VectorXd& x) { return wrenchAndZmp(model, x, motion.qd, motion.qdd); }, motion.q, 1e-5);
+        CHECK(relativeError(j.dq, fd_q) < 1e-7);
+      }
+    }
+  }
+}
+
+TEST_CASE("NAO: analytic derivatives equal AutoDiff of the wrench pass", "[dynamics][derivatives][nao]") {
+  const auto robot = kickdyn::nao::description(kickdyn::nao::Version::V5);
+  for (kickdyn::MimicHandling mimic : {kickdyn::MimicHandling::Coupled, kickdyn::MimicHandling::Independent}) {
+    for (const std::string root : {"l_sole", "r_sole"}) {
+      INFO(root << (mimic == kickdyn::MimicHandling::Coupled ? " coupled" : " independent"));
+      const kickdyn::Model<double> model(robot, root, mimic);
+      for (std::uint32_t seed = 1; seed <= 2; ++seed) {
+        const auto motion = supportedMotion(model, seed);
+        checkAgainstAutoDiff(robot, root, mimic, motion, 1e-12);
+      }
+    }
+  }
 }

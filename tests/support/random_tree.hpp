@@ -6,6 +6,7 @@
 
 #include "kickdyn/model/robot_description.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <random>
 #include <string>
@@ -32,6 +33,9 @@ struct RandomTreeOptions {
   double fixed_probability = 0.2;     ///< a joint is fixed with this probability
   double massless_probability = 0.15;  ///< a link (other than the first) has no mass
   bool with_mimic = false;       ///< make the last revolute joint mimic the first (multiplier −0.7, offset 0.2)
+  /// Joint frames are random signed permutations of their parent link's axes and joint axes random ±e_k, as in
+  /// robots built from axis-aligned joints (the NAO's legs and arms); the link inertias stay general.
+  bool axis_aligned = false;
 };
 
 /// A description rooted at "link0"; link i is "link<i>", the joint into it "joint<i>".
@@ -82,6 +86,19 @@ inline RobotDescription randomTree(std::uint32_t seed, const RandomTreeOptions& 
     joint.parent_T_joint.linear() = randomRotation();
     joint.parent_T_joint.translation() = 0.2 * randomVector();
     joint.axis = randomVector().normalized();
+    if (options.axis_aligned) {
+      std::vector<int> order{0, 1, 2};
+      std::shuffle(order.begin(), order.end(), rng);
+      Eigen::Matrix3d permutation = Eigen::Matrix3d::Zero();
+      for (int k = 0; k < 3; ++k) {
+        permutation(order[static_cast<std::size_t>(k)], k) = unit(rng) < 0.5 ? -1.0 : 1.0;
+      }
+      if (permutation.determinant() < 0) {
+        permutation.col(2) *= -1.0;
+      }
+      joint.parent_T_joint.linear() = permutation;
+      joint.axis = (unit(rng) < 0.5 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(std::uniform_int_distribution<int>(0, 2)(rng));
+    }
     robot.joints.push_back(joint);
   }
   if (options.with_mimic) {

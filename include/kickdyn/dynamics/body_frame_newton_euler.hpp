@@ -2,10 +2,10 @@
 /// The ground wrench by Newton–Euler in each body's own frame: angular velocity, angular acceleration and the
 /// acceleration of the joint origin go out from the support foot, each body's wrench comes back, summed, to the sole.
 ///
-/// Why a second formulation beside forwardPass: a body frame has its z axis on the joint axis, so the joint turns
-/// every vector by Rz(θ) after a constant rotation P that is, for axis-aligned joints, a signed permutation, and the
-/// inertias are constants. The pass needs no rotation matrix, no root-frame inertia and no spatial cross products:
-/// about two thirds of the instructions of the root-frame pass (docs/benchmarks.md).
+/// Why body frames: a body frame has its z axis on the joint axis, so the joint turns every vector by Rz(θ) after a
+/// constant rotation P that is, for axis-aligned joints, a signed permutation, and the inertias are constants. The
+/// pass needs no rotation matrix, no root-frame inertia and no spatial cross products (docs/benchmarks.md). The
+/// derivative pass (wrench_derivative_pass.hpp) computes the same wrench by a second route, in dynamics frames.
 ///
 /// Frames and signs: body i's quantities are in body i's frame (origin on its joint axis, z along it); the root body's
 /// frame is the sole frame. The base acceleration is −g (gravity in the sole frame), so that every body's wrench
@@ -14,6 +14,7 @@
 #pragma once
 
 #include "kickdyn/config.hpp"
+#include "kickdyn/dynamics/frame_rotation.hpp"
 #include "kickdyn/kinematics/forward.hpp"
 #include "kickdyn/model/model.hpp"
 #include "kickdyn/model/workspace.hpp"
@@ -32,7 +33,7 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> parentToBody(const JointBody<Sca
     joint(1) = body.permutation_sign[1] * x(body.permutation[1]);
     joint(2) = body.permutation_sign[2] * x(body.permutation[2]);
   } else {
-    joint = body.parent_R_joint.transpose().lazyProduct(x);
+    joint = timesTransposed(body.parent_R_joint, x);
   }
   return Eigen::Matrix<Scalar, 3, 1>(c * joint(0) + s * joint(1), c * joint(1) - s * joint(0), joint(2));
 }
@@ -48,7 +49,7 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> bodyToParent(const JointBody<Sca
     x(body.permutation[1]) = body.permutation_sign[1] * joint(1);
     x(body.permutation[2]) = body.permutation_sign[2] * joint(2);
   } else {
-    x = body.parent_R_joint.lazyProduct(joint);
+    x = times(body.parent_R_joint, joint);
   }
   return x;
 }

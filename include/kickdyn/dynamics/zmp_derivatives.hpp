@@ -10,6 +10,7 @@
 
 #include "kickdyn/config.hpp"
 #include "kickdyn/dynamics/ground_wrench.hpp"
+#include "kickdyn/dynamics/wrench_derivative_pass.hpp"
 #include "kickdyn/dynamics/zmp.hpp"
 #include "kickdyn/kinematics/forward.hpp"
 #include "kickdyn/model/model.hpp"
@@ -86,45 +87,14 @@ KICKDYN_FLATTEN Status computeZmpDerivatives(const Model<Scalar>& model, Workspa
     return input_status;
   }
   if (result.dwrench_dq.cols() != model.numCoordinates() || result.dzmp_dq.cols() != model.numCoordinates() ||
-      static_cast<Eigen::Index>(workspace.bodies.size()) != model.numBodies()) {
+      static_cast<Eigen::Index>(workspace.body_frame.size()) != model.numBodies()) {
     return Status::DimensionMismatch;
   }
   if (!detail::allFiniteScalars(settings.gravity) || !isFinite(settings.min_vertical_force_ratio)) {
     return Status::InvalidInput;
   }
-  const ForceVector<Scalar> total = detail::forwardPass<detail::PassLevel::Derivatives, Scalar>(
-      model, workspace, q, qd, qdd, detail::gravityBaseAcceleration(settings.gravity));
-  result.wrench.moment = total.template head<3>();
-  result.wrench.force = total.template tail<3>();
-
-  result.dwrench_dq.setZero();
-  result.dwrench_dqd.setZero();
-  result.dwrench_dqdd.setZero();
-  for (Eigen::Index i = model.numBodies() - 1; i >= 1; --i) {
-    const JointBody<Scalar>& body = model.body(i);
-    BodyState<Scalar>& state = workspace.bodies[static_cast<std::size_t>(i)];
-    const MotionVector<Scalar>& s = state.joint_axis;
-    const MotionVector<Scalar> u = crossMotion(s, state.velocity);
-    const SpatialInertia<Scalar>& inertia = state.subtree_inertia;
-    const SpatialInertia<Scalar>& inertia_rate = state.subtree_inertia_rate;
-    const ForceVector<Scalar> i_u = inertia * u;
-    const ForceVector<Scalar> d_dthetadd = inertia * s;
-    const ForceVector<Scalar> d_dthetad =
-        inertia_rate * s - Scalar(2) * i_u + crossForce(s, state.subtree_momentum);
-    const MotionVector<Scalar> base_change = crossMotion(s, state.acceleration) - crossMotion(u, state.velocity);
-    const ForceVector<Scalar> d_dtheta = crossForce(s, state.subtree_wrench) - inertia * base_change -
-                                         crossForce(u, state.subtree_momentum) - inertia_rate * u;
-    const Scalar k = body.multiplier;
-    result.dwrench_dqdd.col(body.coordinate) += k * d_dthetadd;
-    result.dwrench_dqd.col(body.coordinate) += k * d_dthetad;
-    result.dwrench_dq.col(body.coordinate) += k * d_dtheta;
-
-    BodyState<Scalar>& parent = workspace.bodies[static_cast<std::size_t>(body.parent)];
-    parent.subtree_inertia += inertia;
-    parent.subtree_inertia_rate += inertia_rate;
-    parent.subtree_momentum += state.subtree_momentum;
-    parent.subtree_wrench += state.subtree_wrench;
-  }
+  detail::wrenchDerivativePass(model, workspace, q, qd, qdd, settings.gravity, result.dwrench_dq, result.dwrench_dqd,
+                               result.dwrench_dqdd, result.wrench.moment, result.wrench.force);
 
   const Status zmp_status = zmpFromWrench(result.wrench, minimumVerticalForce(model, settings), result.zmp);
   if (zmp_status != Status::Ok) {

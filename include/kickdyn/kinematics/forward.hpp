@@ -28,9 +28,8 @@ namespace kickdyn {
 
 namespace detail {
 
-/// How much of the forward pass to run: poses only; plus velocities and accelerations; plus each body's wrench
-/// summed into the total and the subtree seeds of the derivative pass.
-enum class PassLevel { Poses, Motion, Derivatives };
+/// How much of the forward pass to run: poses only; or poses, velocities and accelerations.
+enum class PassLevel { Poses, Motion };
 
 template <typename Scalar>
 using ConstVectorRef = Eigen::Ref<const typename Model<Scalar>::VectorX>;
@@ -60,19 +59,17 @@ Status checkMotion(const Model<Scalar>& model, const ConstVectorRef<Scalar>& q, 
   return probe == Scalar(0) ? Status::Ok : Status::InvalidInput;
 }
 
-/// One pass from the root to the leaves. v_0 = 0, a_0 = base_acceleration (−g for the dynamics, 0 for kinematics);
-/// v_i = v_λ + S_i θ̇_i, a_i = a_λ + S_i θ̈_i + (v_i × S_i) θ̇_i; body wrench f_i = I_i a_i + v_i ×* I_i v_i.
-/// Returns Σ f_i over all bodies (root included) for the Derivatives level.
-// Featherstone 2008, Table 5.1 (RNEA forward pass), in root coordinates; kickdyn ZMP-derivative note, Sect. 4
+/// One pass from the root to the leaves. v_0 = 0, a_0 = base_acceleration (0 for kinematics);
+/// v_i = v_λ + S_i θ̇_i, a_i = a_λ + S_i θ̈_i + (v_i × S_i) θ̇_i.
+// Featherstone 2008, Table 5.1 (RNEA forward pass), in root coordinates
 template <PassLevel kLevel, typename Scalar>
-KICKDYN_FLATTEN ForceVector<Scalar> forwardPass(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+KICKDYN_FLATTEN void forwardPass(const Model<Scalar>& model, Workspace<Scalar>& workspace,
                                 const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& qd,
                                 const ConstVectorRef<Scalar>& qdd,
                                 const MotionVector<Scalar>& base_acceleration) noexcept {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
   constexpr bool kMotion = kLevel != PassLevel::Poses;
-  constexpr bool kDerivatives = kLevel == PassLevel::Derivatives;
 
   auto& root = workspace.bodies[0];
   root.sole_R_body.setIdentity();
@@ -80,14 +77,6 @@ KICKDYN_FLATTEN ForceVector<Scalar> forwardPass(const Model<Scalar>& model, Work
   root.joint_axis.setZero();
   root.velocity.setZero();
   root.acceleration = base_acceleration;
-  ForceVector<Scalar> total = ForceVector<Scalar>::Zero();
-  if constexpr (kDerivatives) {
-    total = model.rootInertia() * base_acceleration;
-    root.subtree_inertia = model.rootInertia();
-    root.subtree_inertia_rate = SpatialInertia<Scalar>();
-    root.subtree_momentum.setZero();
-    root.subtree_wrench = total;
-  }
 
   const Eigen::Index count = model.numBodies();
   for (Eigen::Index i = 1; i < count; ++i) {
@@ -125,32 +114,8 @@ KICKDYN_FLATTEN ForceVector<Scalar> forwardPass(const Model<Scalar>& model, Work
       state.velocity = parent.velocity + state.joint_axis * theta_dot;
       state.acceleration =
           parent.acceleration + state.joint_axis * theta_ddot + crossMotion(state.velocity, state.joint_axis) * theta_dot;
-      if constexpr (kDerivatives) {
-        // World inertia from the body-frame COM form: c = p + R c_b, J = R Ī Rᵀ + m(|c|²·1 − c cᵀ).
-        SpatialInertia<Scalar> inertia;
-        const Vector3 com = state.sole_p_body + state.sole_R_body * body.com;
-        inertia.mass = body.mass;
-        inertia.first_moment = body.mass * com;
-        // Only the six independent entries of the symmetric J are computed, written out: GCC -O2 does not unroll
-        // the triangular loop, and its counters and indexing cost more than the arithmetic.
-        const Matrix3 r_inertia = state.sole_R_body.lazyProduct(body.inertia_about_com);
-        const Matrix3& r = state.sole_R_body;
-        const Vector3& mass_com = inertia.first_moment;
-        const Scalar m_com_squared = mass_com.dot(com);
-        auto entry = [&](int row, int col) { return r_inertia.row(row).dot(r.row(col)) - mass_com(row) * com(col); };
-        setSymmetric(inertia.rotational, entry(0, 0) + m_com_squared, entry(1, 0), entry(2, 0),
-                     entry(1, 1) + m_com_squared, entry(2, 1), entry(2, 2) + m_com_squared);
-        const ForceVector<Scalar> momentum = inertia * state.velocity;
-        const ForceVector<Scalar> wrench = inertia * state.acceleration + crossForce(state.velocity, momentum);
-        total += wrench;
-        state.subtree_inertia = inertia;
-        state.subtree_inertia_rate = inertia.rate(state.velocity);
-        state.subtree_momentum = momentum;
-        state.subtree_wrench = wrench;
-      }
     }
   }
-  return total;
 }
 
 }  // namespace detail

@@ -22,6 +22,7 @@
 #pragma once
 
 #include "kickdyn/config.hpp"
+#include "kickdyn/model/dynamics_frame.hpp"
 #include "kickdyn/model/robot_description.hpp"
 #include "kickdyn/spatial/inertia.hpp"
 #include "kickdyn/spatial/transform.hpp"
@@ -101,6 +102,12 @@ class Model {
     return bodies_[static_cast<std::size_t>(i - 1)];
   }
 
+  /// The dynamics frame of body i ≥ 1 (model/dynamics_frame.hpp), used by the wrench-derivative pass.
+  const DynamicsFrame<Scalar>& dynamicsFrame(Eigen::Index i) const noexcept {
+    KICKDYN_ASSERT(i >= 1 && i < numBodies());
+    return dynamics_frames_[static_cast<std::size_t>(i - 1)];
+  }
+
   /// Inertia of the root body (the root link and everything welded to it) in the root frame, about its origin.
   const SpatialInertia<Scalar>& rootInertia() const noexcept { return root_inertia_; }
   /// Mass of the whole robot [kg].
@@ -154,6 +161,7 @@ class Model {
   std::string root_link_;
   MimicHandling mimic_handling_;
   std::vector<JointBody<Scalar>> bodies_;
+  std::vector<DynamicsFrame<Scalar>> dynamics_frames_;
   std::vector<LinkFrame<Scalar>> links_;
   std::vector<std::string> coordinate_names_;
   SpatialInertia<Scalar> root_inertia_;
@@ -324,8 +332,10 @@ Model<Scalar>::Model(const RobotDescription& description, const std::string& roo
 
   root_inertia_ = root_inertia.cast<Scalar>();
   double total_mass = root_inertia.mass;
+  std::vector<JointBody<double>> exact_bodies;
   for (const auto& entry : built) {
     JointBody<Scalar> body;
+    JointBody<double> exact;
     body.joint_name = entry.body.joint_name;
     body.parent = entry.body.parent;
     int index[3];
@@ -351,9 +361,23 @@ Model<Scalar>::Model(const RobotDescription& description, const std::string& roo
     body.com = entry.inertia.com().template cast<Scalar>();
     body.inertia_about_com = entry.inertia.inertiaAboutCom().template cast<Scalar>();
     bodies_.push_back(body);
+    exact.parent = entry.body.parent;
+    exact.parent_R_joint = parent_R_joint;
+    exact.parent_p_joint = entry.body.parent_p_joint;
+    exact.at_parent_origin = body.at_parent_origin;
+    exact.coordinate = body.coordinate;
+    exact.multiplier = entry.body.multiplier;
+    exact.offset = entry.body.offset;
+    exact.mass = entry.inertia.mass;
+    exact.com = entry.inertia.com();
+    exact.inertia_about_com = entry.inertia.inertiaAboutCom();
+    exact_bodies.push_back(exact);
     total_mass += entry.inertia.mass;
   }
   total_mass_ = static_cast<Scalar>(total_mass);
+  for (const DynamicsFrame<double>& frame : detail::buildDynamicsFrames(exact_bodies)) {
+    dynamics_frames_.push_back(frame.template cast<Scalar>());
+  }
   for (std::size_t i = 0; i < link_count; ++i) {
     links_.push_back({description.links[i].name, body_of_link[i],
                       PluckerTransform<double>::fromIsometry(body_T_link[i]).template cast<Scalar>()});

@@ -3,14 +3,15 @@
 ///
 /// `bodies` is in the root frame (the support sole frame, the world of the dynamics) about its origin O, in
 /// Featherstone's [angular; linear] order: after computeForwardKinematics, body i has the pose sole_R_body,
-/// sole_p_body, the spatial velocity (ω; v_O) and the spatial acceleration (ω̇; v̇_O). computeZmpDerivatives reuses
-/// it (its accelerations then include the fictitious base acceleration −g). `body_frame` holds the ground-wrench
-/// pass's quantities, each in its body's own frame; computeGroundWrench and computeZmp touch only that.
+/// sole_p_body, the spatial velocity (ω; v_O) and the spatial acceleration (ω̇; v̇_O). `body_frame` holds the
+/// quantities of the ground-wrench and derivative passes, each in a frame of its body; computeGroundWrench,
+/// computeZmp and computeZmpDerivatives touch only that.
 #pragma once
 
 #include "kickdyn/config.hpp"
 #include "kickdyn/model/model.hpp"
 #include "kickdyn/spatial/inertia.hpp"
+#include "kickdyn/spatial/symmetric_matrix3.hpp"
 
 #include <vector>
 
@@ -26,18 +27,15 @@ struct BodyState {
   MotionVector<Scalar> joint_axis = MotionVector<Scalar>::Zero();  ///< S = (ω̂; p×ω̂) of the body's joint
   MotionVector<Scalar> velocity = MotionVector<Scalar>::Zero();    ///< (ω; v_O) [rad/s; m/s]
   MotionVector<Scalar> acceleration = MotionVector<Scalar>::Zero();  ///< (ω̇; v̇_O) [rad/s²; m/s²]
-  // Subtree (composite) sums over this body and its descendants, used by the derivative pass.
-  SpatialInertia<Scalar> subtree_inertia;
-  SpatialInertia<Scalar> subtree_inertia_rate;                    ///< Σ İ_i (mass part 0)
-  ForceVector<Scalar> subtree_momentum = ForceVector<Scalar>::Zero();  ///< Σ I_i v_i about O
-  ForceVector<Scalar> subtree_wrench = ForceVector<Scalar>::Zero();    ///< Σ (I_i a_i + v_i ×* I_i v_i)
 };
 
-/// Per body, in the body's own frame (the sole frame for the root), for the body-frame Newton–Euler pass
-/// (dynamics/body_frame_newton_euler.hpp).
+/// Per body, for the ground-wrench pass (dynamics/body_frame_newton_euler.hpp: in the body frame) and the derivative
+/// pass (dynamics/wrench_derivative_pass.hpp: in the dynamics frame, model/dynamics_frame.hpp); the sole frame for
+/// the root. Vectors about the frame origin; accelerations include the fictitious base acceleration −g.
 template <typename Scalar>
 struct BodyFrameState {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
   Vector3 angular_velocity = Vector3::Zero();      ///< ω [rad/s]
   Vector3 angular_acceleration = Vector3::Zero();  ///< ω̇ [rad/s²]
   Vector3 origin_acceleration = Vector3::Zero();   ///< of the frame origin, with −g [m/s²]
@@ -45,6 +43,15 @@ struct BodyFrameState {
   Vector3 moment = Vector3::Zero();                ///< about the frame origin [N m]
   Scalar cos_theta = Scalar(1);
   Scalar sin_theta = Scalar(0);
+  // Derivative pass only.
+  Vector3 origin_velocity = Vector3::Zero();       ///< [m/s]
+  Matrix3 sole_R_frame = Matrix3::Identity();      ///< the frame's axes in the sole frame
+  Vector3 sole_p_frame = Vector3::Zero();          ///< the frame origin in the sole frame [m]
+  Vector3 subtree_first_moment = Vector3::Zero();  ///< Σ m_i c_i [kg m]
+  SymmetricMatrix3<Scalar> subtree_rotational_inertia;  ///< Σ J_i [kg m²]
+  SymmetricMatrix3<Scalar> subtree_rotational_inertia_rate;  ///< Σ dJ_i/dt [kg m²/s]
+  Vector3 subtree_angular_momentum = Vector3::Zero();  ///< [kg m²/s]
+  Vector3 subtree_linear_momentum = Vector3::Zero();   ///< also the rate of the subtree's first moment [kg m/s]
 };
 
 template <typename Scalar>

@@ -1,0 +1,119 @@
+/// @file frame_rotation.hpp
+/// Moving vectors and symmetric matrices between a body's dynamics frame and its parent's (model/dynamics_frame.hpp):
+/// parent_R_frame(θ) = P Rz(θ) with the constant P, a cyclic permutation for AxisInParent::X, Y and Z.
+///
+/// Each function is a template on the AxisInParent value, so that the permutation costs nothing; withAxis turns
+/// the run-time value into the template argument once per body.
+#pragma once
+
+#include "kickdyn/config.hpp"
+#include "kickdyn/model/dynamics_frame.hpp"
+#include "kickdyn/spatial/symmetric_matrix3.hpp"
+
+#include <type_traits>
+
+namespace kickdyn {
+namespace detail {
+
+/// r x written out: GCC -O2 leaves Eigen's 3×3 products as calls inside the large flattened passes.
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> times(const Eigen::Matrix<Scalar, 3, 3>& r,
+                                                      const Eigen::Matrix<Scalar, 3, 1>& x) {
+  return Eigen::Matrix<Scalar, 3, 1>(r(0, 0) * x(0) + r(0, 1) * x(1) + r(0, 2) * x(2),
+                                     r(1, 0) * x(0) + r(1, 1) * x(1) + r(1, 2) * x(2),
+                                     r(2, 0) * x(0) + r(2, 1) * x(1) + r(2, 2) * x(2));
+}
+
+/// rᵀ x written out.
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> timesTransposed(const Eigen::Matrix<Scalar, 3, 3>& r,
+                                                                const Eigen::Matrix<Scalar, 3, 1>& x) {
+  return Eigen::Matrix<Scalar, 3, 1>(r(0, 0) * x(0) + r(1, 0) * x(1) + r(2, 0) * x(2),
+                                     r(0, 1) * x(0) + r(1, 1) * x(1) + r(2, 1) * x(2),
+                                     r(0, 2) * x(0) + r(1, 2) * x(1) + r(2, 2) * x(2));
+}
+
+template <AxisInParent kAxis>
+using AxisTag = std::integral_constant<AxisInParent, kAxis>;
+
+/// Calls step(AxisTag<axis>{}), so that step can use the axis as a compile-time constant.
+template <typename Step>
+EIGEN_ALWAYS_INLINE void withAxis(AxisInParent axis, Step&& step) {
+  switch (axis) {
+    case AxisInParent::Z:
+      step(AxisTag<AxisInParent::Z>{});
+      break;
+    case AxisInParent::X:
+      step(AxisTag<AxisInParent::X>{});
+      break;
+    case AxisInParent::Y:
+      step(AxisTag<AxisInParent::Y>{});
+      break;
+    case AxisInParent::Oblique:
+      step(AxisTag<AxisInParent::Oblique>{});
+      break;
+  }
+}
+
+/// Rz(θ)ᵀ Pᵀ x: a vector of the parent's dynamics frame in the body's.
+template <AxisInParent kAxis, typename Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> intoFrame(const DynamicsFrame<Scalar>& frame, const Scalar& c,
+                                                          const Scalar& s, const Eigen::Matrix<Scalar, 3, 1>& x) {
+  Eigen::Matrix<Scalar, 3, 1> j;
+  if constexpr (kAxis == AxisInParent::Z) {
+    j = x;
+  } else if constexpr (kAxis == AxisInParent::X) {
+    j << x(1), x(2), x(0);
+  } else if constexpr (kAxis == AxisInParent::Y) {
+    j << x(2), x(0), x(1);
+  } else {
+    j = timesTransposed(frame.parent_R_frame, x);
+  }
+  return Eigen::Matrix<Scalar, 3, 1>(c * j(0) + s * j(1), c * j(1) - s * j(0), j(2));
+}
+
+/// P Rz(θ) y: a vector of the body's dynamics frame in the parent's.
+template <AxisInParent kAxis, typename Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> intoParent(const DynamicsFrame<Scalar>& frame, const Scalar& c,
+                                                           const Scalar& s, const Eigen::Matrix<Scalar, 3, 1>& y) {
+  const Eigen::Matrix<Scalar, 3, 1> j(c * y(0) - s * y(1), s * y(0) + c * y(1), y(2));
+  if constexpr (kAxis == AxisInParent::Z) {
+    return j;
+  } else if constexpr (kAxis == AxisInParent::X) {
+    return Eigen::Matrix<Scalar, 3, 1>(j(2), j(0), j(1));
+  } else if constexpr (kAxis == AxisInParent::Y) {
+    return Eigen::Matrix<Scalar, 3, 1>(j(1), j(2), j(0));
+  } else {
+    return times(frame.parent_R_frame, j);
+  }
+}
+
+/// The sines and cosines of a frame's angle θ and of 2θ (the latter for symmetric matrices).
+template <typename Scalar>
+struct FrameTurn {
+  Scalar c;
+  Scalar s;
+  Scalar c2;
+  Scalar s2;
+};
+
+/// P Rz(θ) M Rz(θ)ᵀ Pᵀ: a symmetric matrix of the body's dynamics frame in the parent's.
+template <AxisInParent kAxis, typename Scalar>
+EIGEN_ALWAYS_INLINE SymmetricMatrix3<Scalar> intoParent(const DynamicsFrame<Scalar>& frame,
+                                                        const FrameTurn<Scalar>& turn,
+                                                        const SymmetricMatrix3<Scalar>& m) {
+  const SymmetricMatrix3<Scalar> t = m.rotatedAboutZ(turn.c, turn.s, turn.c2, turn.s2);
+  // Entry (a, b) of t goes to (π(a), π(b)) with P e_a = e_π(a).
+  if constexpr (kAxis == AxisInParent::Z) {
+    return t;
+  } else if constexpr (kAxis == AxisInParent::X) {
+    return {t.zz, t.xx, t.yy, t.xz, t.yz, t.xy};
+  } else if constexpr (kAxis == AxisInParent::Y) {
+    return {t.yy, t.zz, t.xx, t.yz, t.xy, t.xz};
+  } else {
+    return t.rotated(frame.parent_R_frame);
+  }
+}
+
+}  // namespace detail
+}  // namespace kickdyn
