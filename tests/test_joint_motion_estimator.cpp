@@ -1,7 +1,7 @@
 // Tests of the joint-motion estimator on the NAO model: the gyro measurement model and its angle derivative against
-// finite differences of the torso orientation and of the model; recovery of the known motion of a simulated delayed plant with seeded noise (2- and
-// 3-axis gyro); the gyro's improvement of the support leg's rates; float vs double; bad sensor values without any
-// influence; the run-time command delay; configuration checks.
+// finite differences of the torso orientation and of the model; recovery of the known motion of a simulated
+// delayed plant with seeded noise (2- and 3-axis gyro); the gyro's improvement of the support leg's rates; float
+// vs double; bad sensor values without any influence; the run-time command delay; configuration checks.
 #include <catch2/catch.hpp>
 
 #include "kickdyn/estimation/joint_motion_estimator.hpp"
@@ -40,10 +40,14 @@ VectorX<Scalar> middlePose(const JointMotionEstimatorConfig& config) {
 struct Motion {
   Eigen::VectorXd mid, amplitude, omega, phase;
   double ramp = 1.0;  // [s]
-  // s, ṡ, s̈ at t
+  // (s, ṡ, s̈) at t
   Eigen::Vector3d envelope(double t) const {
-    if (t <= 0.0) return Eigen::Vector3d::Zero();
-    if (t >= ramp) return Eigen::Vector3d(1.0, 0.0, 0.0);
+    if (t <= 0.0) {
+      return Eigen::Vector3d::Zero();
+    }
+    if (t >= ramp) {
+      return Eigen::Vector3d(1.0, 0.0, 0.0);
+    }
     const double u = t / ramp;
     return Eigen::Vector3d(u * u * u * (10.0 - 15.0 * u + 6.0 * u * u),
                            30.0 * u * u * (1.0 - u) * (1.0 - u) / ramp,
@@ -230,7 +234,8 @@ PlantErrors runPlant(JointMotionEstimatorConfig config, const PlantOptions& opti
       command(c) = static_cast<Scalar>(motion.angle(c, now) - offset(c));
       const double sag = sag_scale(c) * std::sin(sag_omega * reached);
       true_q(c) = motion.angle(c, reached) + sag;
-      true_qd(c) = motion.rate(c, reached) + (moving ? sag_scale(c) * sag_omega * std::cos(sag_omega * reached) : 0.0);
+      const double sag_rate = moving ? sag_scale(c) * sag_omega * std::cos(sag_omega * reached) : 0.0;
+      true_qd(c) = motion.rate(c, reached) + sag_rate;
       true_qdd(c) = motion.acceleration(c, reached) - (moving ? sag_omega * sag_omega * sag : 0.0);
       measured(c) = static_cast<Scalar>(true_q(c) + angle_noise(random));
     }

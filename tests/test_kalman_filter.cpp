@@ -197,8 +197,8 @@ TEMPLATE_TEST_CASE("one update equals the textbook Joseph form and the short for
   const Eigen::Vector2d z(1.0, -1.0);
 
   KalmanFilter<Scalar, N> filter;
-  REQUIRE(filter.reset(Eigen::Matrix<Scalar, N, 1>(x0.cast<Scalar>()), Eigen::Matrix<Scalar, N, N>(p0.cast<Scalar>())) ==
-          Status::Ok);
+  REQUIRE(filter.reset(Eigen::Matrix<Scalar, N, 1>(x0.cast<Scalar>()),
+                       Eigen::Matrix<Scalar, N, N>(p0.cast<Scalar>())) == Status::Ok);
   REQUIRE(filter.update(Eigen::Matrix<Scalar, 2, 1>(z.cast<Scalar>()), Eigen::Matrix<Scalar, 2, N>(h.cast<Scalar>()),
                         Eigen::Matrix<Scalar, 2, 2>(r.cast<Scalar>())) == Status::Ok);
 

@@ -5,8 +5,9 @@
 /// The measured angles are too noisy to differentiate, so the commanded motion (θ_c, θ̇_c, θ̈_c) is differentiated
 /// instead: the commands pass a delay buffer of `command_delay_cycles` so that θ_c is the command that reaches the
 /// joint now, and θ̇_c, θ̈_c are central differences around it (the buffer holds the commands after it too:
-/// five-point stencils for a delay ≥ 2, three points for 1, backward differences for 0). Kalman filters estimate only the difference between actual and commanded
-/// motion, d = (Δθ, Δθ̇, Δθ̈), modelled per joint as constant acceleration driven by small white noise:
+/// five-point stencils for a delay ≥ 2, three points for 1, backward differences for 0). Kalman filters estimate
+/// only the difference between actual and commanded motion, d = (Δθ, Δθ̇, Δθ̈), modelled per joint as constant
+/// acceleration driven by small white noise:
 ///   d ← F d + w,  F = [1 T T²/2; 0 1 T; 0 0 1],  Q = diag(σ_pos², σ_vel², σ_acc²)  (per cycle),
 /// measured by z = θ_measured − θ_c = [1 0 0] d + v, v ~ N(0, r). Every joint outside the two legs has its own
 /// 3-state filter; each leg has one combined 3L-state filter (joint i at rows 3i..3i+2) so that the gyro of the IMU

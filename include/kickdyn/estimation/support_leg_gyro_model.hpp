@@ -91,7 +91,8 @@ class SupportLegGyroModel {
 
   /// ∂ω_imu/∂θ_leg [rad/s per rad] at the leg rates `leg_rates` [rad/s], from imu_J_leg at the same angles.
   // Wenk & Röfer 2014, Sect. 3.1 (the gyro measurement, linearised in the angles for the extended filter)
-  void angleJacobian(const Jacobian& imu_J_leg, const Eigen::Ref<const Eigen::Matrix<Scalar, kLegCoordinates, 1>>& leg_rates,
+  void angleJacobian(const Jacobian& imu_J_leg,
+                     const Eigen::Ref<const Eigen::Matrix<Scalar, kLegCoordinates, 1>>& leg_rates,
                      Jacobian& domega_dtheta) const noexcept {
     for (int j = 0; j < kLegCoordinates; ++j) {
       Eigen::Matrix<Scalar, 3, 1> column = Eigen::Matrix<Scalar, 3, 1>::Zero();
