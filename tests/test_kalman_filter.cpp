@@ -487,6 +487,14 @@ TEMPLATE_TEST_CASE("bad measurements are rejected and leave the filter bit-ident
   CHECK(bitIdentical(filter, saved));
   // A good measurement afterwards still works.
   CHECK(filter.update(scalarMatrix<Scalar>(1.0), h, scalarMatrix<Scalar>(0.1)) == Status::Ok);
+  // A Q with a rounding-size negative diagonal (a tenth of the 32 ε² max Q_kk a 2×2 factorisation may lose) is
+  // a PSD Q to rounding; ten times that tolerance is not.
+  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+  const Scalar rounding = Scalar(32) * eps * eps;
+  const Matrix2 q_rounding = Vector2(Scalar(1), Scalar(-0.1) * rounding).asDiagonal();
+  const Matrix2 q_negative = Vector2(Scalar(1), Scalar(-10) * rounding).asDiagonal();
+  CHECK(filter.predict(Matrix2::Identity(), q_rounding) == Status::Ok);
+  CHECK(filter.predict(Matrix2::Identity(), q_negative) == Status::NotPositiveSemiDefinite);
 }
 
 TEMPLATE_TEST_CASE("prediction with a known input adds B u", "[kalman]", float, double) {

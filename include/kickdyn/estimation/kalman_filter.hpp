@@ -21,6 +21,9 @@
 #include "kickdyn/config.hpp"
 #include "kickdyn/status.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace kickdyn {
 
 namespace detail {
@@ -73,8 +76,8 @@ void upperTriangularize(MatrixView<Scalar> a) noexcept {
 
 /// Overwrites `factor` (n×n) with G, G Gᵀ = A, for the symmetric `a` (n×n, overwritten by the rest A − G Gᵀ)
 /// by the outer-product Cholesky factorisation with diagonal pivoting (G is a permuted lower triangle). Rounding
-/// is judged per coordinate: a rest with every |rest_ij| ≤ 16 n ε sqrt(A_ii A_jj) counts as zero, so the test does
-/// not depend on the scales of the coordinates. Returns the rank (columns of G used), or −1 if A is not positive
+/// is judged per coordinate: a rest with every |rest_ij| ≤ 16 n ε sqrt(A_ii A_jj) counts as zero (A_ii floored at
+/// ε max_k A_kk), so the test does not depend on the scales of the coordinates. Returns the rank (columns of G used), or −1 if A is not positive
 /// semi-definite (or larger than 64×64).
 // Higham 2002, Sect. 10.3 (Cholesky factorisation with pivoting of a semi-definite matrix)
 template <typename Scalar>
@@ -85,12 +88,15 @@ Eigen::Index psdSquareRoot(MatrixView<Scalar> a, MatrixView<Scalar> factor) noex
     return -1;
   }
   const Scalar relative = Scalar(16) * static_cast<Scalar>(n) * Eigen::NumTraits<Scalar>::epsilon();
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxSize, 1> scale(n);  // sqrt(relative · A_ii), on the stack
+  // sqrt(relative · max(|A_ii|, ε max_k |A_kk|)), on the stack: the floor lets a rounding-size negative diagonal
+  // (of a computed Q, say) count as zero.
+  const Scalar floor = Eigen::NumTraits<Scalar>::epsilon() * a.diagonal().cwiseAbs().maxCoeff();
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxSize, 1> scale(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    if (a(i, i) < Scalar(0)) {
+    scale(i) = std::sqrt(relative * std::max(std::abs(a(i, i)), floor));
+    if (a(i, i) < -scale(i) * scale(i)) {
       return -1;
     }
-    scale(i) = std::sqrt(relative * a(i, i));
   }
   factor.setZero();
   Eigen::Index rank = 0;
