@@ -71,8 +71,12 @@ kickdyn_add_cli_test(cli_preview_control_bad_reference "cannot open reference fi
   sh -c "$<TARGET_FILE:preview_control> --dt 0.01 --zc 0.2 --steps 10 --reference no_such.csv 2>&1 || echo exit=$?")
 # --- nao_kick (engine issue) ---
 kickdyn_add_example(nao_kick nao_kick.cpp)
-# Not yet registered: runs of the default kick expecting status ok (start() currently refuses the default request:
-# the kick leg's ankle pitch reaches its limit in the wind-up, docs/engine.md "State of this part").
+# The default kick completes with either balancer and either foot; the JSON line has every key of the issue.
+set(nao_kick_json "{\"aborted\":false,\"balancer\":\"(preview|lqr)\",\"ball_contact_speed\":[0-9.e+-]+,\"cycles\":[0-9]+,\"duration_s\":[0-9.e+-]+,\"max_zmp_error_m\":[0-9.e+-]+,\"min_support_margin_m\":[0-9.e+-]+,\"status\":\"ok\"}\n")
+kickdyn_add_cli_test(cli_nao_kick_default "${nao_kick_json}csv-ok"
+  sh -c "$<TARGET_FILE:nao_kick> --out nao_kick_default && test -s nao_kick_default/nao_kick.csv && echo csv-ok")
+kickdyn_add_cli_test(cli_nao_kick_lqr_left "${nao_kick_json}"
+  sh -c "$<TARGET_FILE:nao_kick> --balancer lqr --foot left --direction 25 --out nao_kick_lqr_left")
 kickdyn_add_cli_test(cli_nao_kick_bad_option "exit=2"
   sh -c "$<TARGET_FILE:nao_kick> --balancer pid 2>&1 || echo exit=$?")
 kickdyn_add_cli_test(cli_nao_kick_bad_ball "--ball must be X,Y.*exit=2"

@@ -57,5 +57,5 @@ kickdyn_add_test(test_kalman_filter test_kalman_filter.cpp)
 kickdyn_add_test(test_joint_motion_estimator test_joint_motion_estimator.cpp)
 kickdyn_add_test(test_estimation_allocation test_estimation_allocation.cpp)
 # --- engine (engine issue) ---
-# Written, not yet registered (not yet compiled to the end; the default kick is still refused by start(), see
-# docs/engine.md "State of this part"): test_kick_engine.cpp, test_engine_allocation.cpp.
+kickdyn_add_test(test_engine_allocation test_engine_allocation.cpp)
+kickdyn_add_test(test_kick_engine test_kick_engine.cpp)

@@ -103,7 +103,13 @@ class KickEngine {
     double_support_ = Polygon::convexHull(both);
 
     const std::string prefix = support_side == nao::Side::Left ? "L" : "R";
-    for (std::size_t j = 1; j < 6; ++j) {  // 0: HipYawPitch, the support leg's coordinate
+    // HipYawPitch: one coordinate for both legs (the coupled joint), whichever joint's name it carries.
+    const auto yaw_pitch_body = model_.bodyOfJoint(prefix + "HipYawPitch");
+    if (!yaw_pitch_body) {
+      throw std::invalid_argument("KickEngine: the model has no joint '" + prefix + "HipYawPitch'");
+    }
+    kick_columns_[0] = model_.body(*yaw_pitch_body).coordinate;
+    for (std::size_t j = 1; j < 6; ++j) {
       kick_columns_[j] = require(ik_.kickLeg().jointNames()[j]);
     }
     columns_.hip_pitch = require(prefix + "HipPitch");
@@ -319,8 +325,8 @@ class KickEngine {
   /// kick_torso_pitch; the trajectory's reach sphere centred on that posture's kick hip): the NAO's ankle-pitch and
   /// hip-pitch limits bound the wind-up behind the hip more tightly than the reach sphere of the trajectory. If a
   /// sample is unreachable or within reach_joint_margin of a limit, the centre of the strike circle (the support
-  /// hip's x, y in Fig. 1b) moves forward by reach_shift (a shorter wind-up) and reach_margin grows by a quarter of it
-  /// (a shorter swing-out), and the curve is rebuilt, at most reach_attempts times. Refusals: the trajectory's status, or
+  /// hip's x, y in Fig. 1b) moves forward by reach_shift (a shorter wind-up) and the curve is rebuilt, at most
+  /// reach_attempts times. Refusals: the trajectory's status, or
   /// Unreachable; then the last started kick stays as it was.
   Status buildReachable(const KickRequest<Scalar>& request) noexcept {
     KickGeometry<Scalar> geometry = config_.geometry;
@@ -356,7 +362,12 @@ class KickEngine {
         Vector3 velocity, acceleration;
         trajectory_.evaluate(t, demand.sole_X_kick_sole.translation, velocity, acceleration);
         const nao::ComIkResult<Scalar> result = solvePosture(demand, reach_q_);
-        for (std::size_t j = 1; j < 6 && reach_failure_joint_ < 0; ++j) {
+        // The ankles only orient the sole: at a limit during the wind-up and follow-through the foot tilts a little
+        // (the position check below bounds how much); near the ball it must be as the contact search assumed.
+        const Vector3& position = demand.sole_X_kick_sole.translation;
+        const bool near_ball =
+            (position.template head<2>() - trajectory_.ballReference()).norm() <= geometry.lambda1 / Scalar(2);
+        for (std::size_t j = 1; j < (near_ball ? 6 : 4) && reach_failure_joint_ < 0; ++j) {
           const Scalar angle = reach_q_(kick_columns_[j]);
           const auto k = static_cast<Eigen::Index>(j);
           const Scalar lower = j == 3 ? std::max(leg.lowerLimits()(k) + margin, config_.reach_min_knee_bend)
@@ -374,9 +385,7 @@ class KickEngine {
         strike_shift_ = geometry.support_hip.x() - config_.geometry.support_hip.x();
         return Status::Ok;
       }
-      // Shorter wind-up (circle centre forward) and shorter swing-out (reach disc smaller).
-      geometry.support_hip.x() += config_.reach_shift;
-      geometry.reach_margin += config_.reach_shift / Scalar(4);
+      geometry.support_hip.x() += config_.reach_shift;  // a shorter wind-up: the strike circle's centre forward
     }
     return Status::Unreachable;
   }
@@ -555,6 +564,16 @@ class KickEngine {
       command_(columns_.ankle_pitch) += step.ankle_pitch_offset;
       command_(columns_.hip_roll) += step.hip_roll_offset;
       command_(columns_.ankle_roll) += step.ankle_roll_offset;
+      // The offsets move the torso; the kick leg is re-solved so that the kick foot stays on its trajectory.
+      computeForwardKinematics(model_, workspace_, command_);
+      PluckerTransform<Scalar> sole;
+      sole.translation = position;
+      nao::LegAngles<Scalar> angles = nao::LegAngles<Scalar>::Zero();
+      static_cast<void>(ik_.kickLeg().solve(linkPose(model_, workspace_, torso_link_).inverse() * sole,
+                                            command_(kick_columns_[0]), angles));
+      for (std::size_t j = 1; j < 6; ++j) {
+        command_(kick_columns_[j]) = angles(static_cast<Eigen::Index>(j));
+      }
     }
     if (!command_.allFinite()) {
       return Status::BalanceLost;

@@ -32,6 +32,7 @@ struct KickRunSummary {
   double max_foot_error = 0;      ///< max |true kick foot − its demand `delay` cycles earlier| while kicking [m]
   double ball_contact_speed = 0;  ///< true kick-foot speed when it reaches the ball's contact position [m/s]
   double demanded_contact_speed = 0;  ///< trajectory().speed() [m/s]
+  double trajectory_contact_speed = 0;  ///< the trajectory's own speed at the contact line [m/s]
   double ball_speed = 0;          ///< ball speed after the impact by the engine's ball model [m/s]
   bool contact = false;           ///< the foot reached the ball's contact position
   double settle_time = -1;        ///< after the kick phase: time until |true ZMP error| stays below 5 mm [s]
@@ -69,6 +70,16 @@ KickRunSummary<Scalar> runKick(KickEngine<Scalar>& engine, unsigned seed, KickRu
   const Vector2 ball_reference = trajectory.ballReference();
   const Vector2 direction = trajectory.direction();
   summary.demanded_contact_speed = static_cast<double>(trajectory.speed());
+  // The curve's own speed where it crosses the contact line (1 ms steps): a cubic B-spline through the reference
+  // points passes the ball a little faster or slower than the timing speed v it was built with.
+  for (double t = 0; t <= static_cast<double>(trajectory.duration()); t += 0.001) {
+    Vector3 position, velocity, acceleration;
+    trajectory.evaluate(static_cast<Scalar>(t), position, velocity, acceleration);
+    if ((position.template head<2>() - ball_reference).dot(direction) >= Scalar(0)) {
+      summary.trajectory_contact_speed = static_cast<double>(velocity.norm());
+      break;
+    }
+  }
   if (log != nullptr) {
     log->header = "t,phase,zmp_d_x,zmp_d_y,zmp_est_x,zmp_est_y,zmp_true_x,zmp_true_y,com_d_x,com_d_y,com_x,com_y,"
                   "com_z,foot_d_x,foot_d_y,foot_d_z,foot_x,foot_y,foot_z,support_margin,zmp_model_x,zmp_model_y";
