@@ -320,14 +320,14 @@ class KickEngine {
     return static_cast<Eigen::Index>(std::ceil(static_cast<double>(seconds / dt_)));
   }
 
-  /// Builds the trajectory and checks every sample of it with the kick leg's analytic IK from the torso pose the
-  /// kick phase is expected to have (the stance torso moved by the planned COM shift and leaned forward by
-  /// kick_torso_pitch; the trajectory's reach sphere centred on that posture's kick hip): the NAO's ankle-pitch and
-  /// hip-pitch limits bound the wind-up behind the hip more tightly than the reach sphere of the trajectory. If a
-  /// sample is unreachable or within reach_joint_margin of a limit, the centre of the strike circle (the support
-  /// hip's x, y in Fig. 1b) moves forward by reach_shift (a shorter wind-up) and the curve is rebuilt, at most
-  /// reach_attempts times. Refusals: the trajectory's status, or
-  /// Unreachable; then the last started kick stays as it was.
+  /// Builds the trajectory and runs every sample of it through the COM IK as the kick phase will (COM on the target
+  /// ZMP, torso leaned, warm-started from the previous sample; the trajectory's reach sphere centred on the kick hip
+  /// of that posture): the NAO's hip-pitch, knee and ankle limits bound the wind-up behind the hip more tightly than
+  /// the reach sphere. If a kick-leg joint comes within reach_joint_margin of a limit (the ankles only near the ball),
+  /// the knee straighter than reach_min_knee_bend, or the kick sole misses its demand, the centre of the strike
+  /// circle (the support hip's x, y in Fig. 1b) moves forward by reach_shift (a shorter wind-up) and the curve is
+  /// rebuilt, at most reach_attempts times. Refusals: the trajectory's status, or Unreachable; then the last started
+  /// kick stays as it was.
   Status buildReachable(const KickRequest<Scalar>& request) noexcept {
     KickGeometry<Scalar> geometry = config_.geometry;
     // The posture of the kick phase: the COM IK's answer for the COM on the target ZMP, the torso leaned, the kick
