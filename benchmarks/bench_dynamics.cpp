@@ -71,7 +71,23 @@ void BM_NaoWrenchZmp(benchmark::State& state) {
   }
 }
 
+/// The "ZMP + all 2×72 derivatives": the ZMP-only call (ZmpOnlyDerivatives), which forms the ZMP rows
+/// directly and not the 6×72 wrench derivatives; BM_NaoWrenchAndZmpDerivatives times the full call.
 void BM_NaoZmpDerivatives(benchmark::State& state) {
+  const auto& nao_state = nao();
+  kickdyn::Workspace<double> workspace(nao_state.model);
+  kickdyn::ZmpOnlyDerivatives<double> derivatives(nao_state.model);
+  const kickdyn::ZmpSettings<double> settings;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kickdyn::computeZmpDerivatives(nao_state.model, workspace, nao_state.q, nao_state.qd,
+                                                            nao_state.qdd, settings, derivatives));
+    benchmark::DoNotOptimize(derivatives.dzmp_dq.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+/// Wrench, ZMP, the 6×72 wrench derivatives and the 2×72 ZMP derivatives (ZmpDerivatives).
+void BM_NaoWrenchAndZmpDerivatives(benchmark::State& state) {
   const auto& nao_state = nao();
   kickdyn::Workspace<double> workspace(nao_state.model);
   kickdyn::ZmpDerivatives<double> derivatives(nao_state.model);
@@ -229,6 +245,7 @@ void BM_Kdl_NaoZmpDerivativesCentralDifferences(benchmark::State& state) {
 BENCHMARK(BM_NaoForwardKinematics)->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_NaoWrenchZmp)->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_NaoZmpDerivatives)->ComputeStatistics("max", maxOf);
+BENCHMARK(BM_NaoWrenchAndZmpDerivatives)->ComputeStatistics("max", maxOf);
 #ifdef KICKDYN_BENCH_HAS_KDL
 BENCHMARK(BM_Kdl_NaoSwingSolePose)->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_Kdl_NaoWrenchZmp)->ComputeStatistics("max", maxOf);

@@ -22,6 +22,7 @@ TEMPLATE_TEST_CASE("kinematics and dynamics cycles do not allocate", "[dynamics]
     const kickdyn::Model<TestType> model(robot, "link10", mimic);
     kickdyn::Workspace<TestType> workspace(model);
     kickdyn::ZmpDerivatives<TestType> derivatives(model);
+    kickdyn::ZmpOnlyDerivatives<TestType> zmp_derivatives(model);
     const auto motion = kickdyn::test::randomMotion(1, model.numCoordinates(), 0.1);
     const Vector q = motion.q.template cast<TestType>();
     const Vector qd = motion.qd.template cast<TestType>();
@@ -42,6 +43,7 @@ TEMPLATE_TEST_CASE("kinematics and dynamics cycles do not allocate", "[dynamics]
     const kickdyn::Status derivative_status =
         kickdyn::computeZmpDerivatives(model, workspace, q, qd, qdd, settings, derivatives);
     CHECK(zmp_status == derivative_status);
+    CHECK(kickdyn::computeZmpDerivatives(model, workspace, q, qd, qdd, settings, zmp_derivatives) == zmp_status);
     CHECK(scope.violations() == 0);
   }
 }

@@ -1,5 +1,6 @@
 // Analytic ground-wrench and ZMP derivatives against central differences and against forward-mode
-// Eigen::AutoDiffScalar, on seeded random trees of several shapes and roots; the mimic chain rule; static limits.
+// Eigen::AutoDiffScalar, on seeded random trees of several shapes and roots; the mimic chain rule; static limits. The
+// ZMP-only call (ZmpOnlyDerivatives) is checked against the same AutoDiff rows wherever the full call is.
 #include <catch2/catch.hpp>
 
 #include "kickdyn/dynamics/zmp.hpp"
@@ -11,6 +12,8 @@
 #include "support/approx.hpp"
 #include "support/central_difference.hpp"
 #include "support/random_tree.hpp"
+
+#include <limits>
 
 using kickdyn::Status;
 using kickdyn::test::IsApprox;
@@ -107,6 +110,16 @@ void checkAgainstAutoDiff(const kickdyn::RobotDescription& robot, const std::str
   CHECK_THAT(j.dq, IsApprox(ad.dq, tolerance, tolerance));
   CHECK_THAT(j.dqd, IsApprox(ad.dqd, tolerance, tolerance));
   CHECK_THAT(j.dqdd, IsApprox(ad.dqdd, tolerance, tolerance));
+  // The ZMP-only call (moments about the ZMP, no 6×n wrench derivatives): the same wrench, ZMP and ZMP rows.
+  kickdyn::ZmpOnlyDerivatives<double> zmp_only(model);
+  REQUIRE(kickdyn::computeZmpDerivatives(model, workspace, motion.q, motion.qd, motion.qdd,
+                                         kickdyn::ZmpSettings<double>{}, zmp_only) == Status::Ok);
+  CHECK_THAT(zmp_only.wrench.spatial(), IsApprox(derivatives.wrench.spatial(), 1e-13, 1e-13));
+  CHECK_THAT(zmp_only.zmp, IsApprox(derivatives.zmp, 1e-13, 1e-13));
+  CHECK_THAT(Eigen::MatrixXd(zmp_only.dzmp_dq), IsApprox(Eigen::MatrixXd(ad.dq.bottomRows<2>()), tolerance, tolerance));
+  CHECK_THAT(Eigen::MatrixXd(zmp_only.dzmp_dqd), IsApprox(Eigen::MatrixXd(ad.dqd.bottomRows<2>()), tolerance, tolerance));
+  CHECK_THAT(Eigen::MatrixXd(zmp_only.dzmp_dqdd),
+             IsApprox(Eigen::MatrixXd(ad.dqdd.bottomRows<2>()), tolerance, tolerance));
 }
 
 }  // namespace
@@ -148,8 +161,6 @@ TEST_CASE("wrench and ZMP derivatives equal central differences", "[dynamics][de
 }
 
 TEST_CASE("wrench and ZMP derivatives equal forward-mode automatic differentiation", "[dynamics][derivatives]") {
-  using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
-  using DualVector = Eigen::Matrix<Dual, Eigen::Dynamic, 1>;
   for (TreeShape shape : kShapes) {
     kickdyn::test::RandomTreeOptions options;
     options.shape = shape;
@@ -158,37 +169,7 @@ TEST_CASE("wrench and ZMP derivatives equal forward-mode automatic differentiati
     const auto robot = kickdyn::test::randomTree(40 + static_cast<std::uint32_t>(shape), options);
     INFO(robot.name);
     const kickdyn::Model<double> model(robot, "link7");
-    const kickdyn::Model<Dual> dual_model(robot, "link7");
-    kickdyn::Workspace<double> workspace(model);
-    kickdyn::Workspace<Dual> dual_workspace(dual_model);
-    kickdyn::ZmpDerivatives<double> derivatives(model);
-    const auto motion = supportedMotion(model, 5);
-    REQUIRE(kickdyn::computeZmpDerivatives(model, workspace, motion.q, motion.qd, motion.qdd,
-                                           kickdyn::ZmpSettings<double>{}, derivatives) == Status::Ok);
-    const Jacobians j = analytic(derivatives);
-    const Eigen::Index n = model.numCoordinates();
-    Jacobians ad{Eigen::MatrixXd(8, n), Eigen::MatrixXd(8, n), Eigen::MatrixXd(8, n)};
-    for (int which = 0; which < 3; ++which) {
-      for (Eigen::Index k = 0; k < n; ++k) {
-        DualVector q = motion.q.cast<Dual>(), qd = motion.qd.cast<Dual>(), qdd = motion.qdd.cast<Dual>();
-        DualVector& seeded = which == 0 ? q : (which == 1 ? qd : qdd);
-        seeded(k).derivatives()(0) = 1.0;
-        kickdyn::GroundWrench<Dual> wrench;
-        Eigen::Matrix<Dual, 2, 1> zmp;
-        REQUIRE(kickdyn::computeZmp(dual_model, dual_workspace, q, qd, qdd, kickdyn::ZmpSettings<Dual>{}, wrench,
-                                    zmp) == Status::Ok);
-        Eigen::MatrixXd& column = which == 0 ? ad.dq : (which == 1 ? ad.dqd : ad.dqdd);
-        const kickdyn::ForceVector<Dual> w = wrench.spatial();
-        for (int r = 0; r < 6; ++r) {
-          column(r, k) = w(r).derivatives()(0);
-        }
-        column(6, k) = zmp(0).derivatives()(0);
-        column(7, k) = zmp(1).derivatives()(0);
-      }
-    }
-    CHECK_THAT(j.dq, IsApprox(ad.dq, 1e-11, 1e-11));
-    CHECK_THAT(j.dqd, IsApprox(ad.dqd, 1e-11, 1e-11));
-    CHECK_THAT(j.dqdd, IsApprox(ad.dqdd, 1e-11, 1e-11));
+    checkAgainstAutoDiff(robot, "link7", model.mimicHandling(), supportedMotion(model, 5), 1e-11);
   }
 }
 
@@ -278,6 +259,26 @@ TEST_CASE("static states: no rate dependence at rest, NaN ZMP without contact", 
   kickdyn::ZmpDerivatives<double> wrong_size(kickdyn::Model<double>(kickdyn::test::randomTree(1, {}), "link0"));
   CHECK(kickdyn::computeZmpDerivatives(model, workspace, motion.q, zero, zero, kickdyn::ZmpSettings<double>{},
                                        wrong_size) == Status::DimensionMismatch);
+
+  kickdyn::ZmpOnlyDerivatives<double> zmp_only(model);
+  REQUIRE(kickdyn::computeZmpDerivatives(model, workspace, motion.q, zero, zero, kickdyn::ZmpSettings<double>{},
+                                         zmp_only) == Status::Ok);
+  CHECK(zmp_only.dzmp_dqd.cwiseAbs().maxCoeff() == 0.0);
+  CHECK(kickdyn::computeZmpDerivatives(model, workspace, motion.q, zero, zero, upside_down, zmp_only) ==
+        Status::NoGroundContact);
+  CHECK(zmp_only.zmp.array().isNaN().all());
+  CHECK(zmp_only.dzmp_dq.array().isNaN().all());
+  CHECK(zmp_only.dzmp_dqd.array().isNaN().all());
+  CHECK(zmp_only.dzmp_dqdd.array().isNaN().all());
+  CHECK_THAT(zmp_only.wrench.spatial(), IsApprox(derivatives.wrench.spatial(), 1e-13, 1e-13));
+  Eigen::VectorXd poisoned = zero;
+  poisoned(0) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(kickdyn::computeZmpDerivatives(model, workspace, motion.q, poisoned, zero, kickdyn::ZmpSettings<double>{},
+                                       zmp_only) == Status::InvalidInput);
+  kickdyn::ZmpOnlyDerivatives<double> wrong_zmp_size(
+      kickdyn::Model<double>(kickdyn::test::randomTree(1, {}), "link0"));
+  CHECK(kickdyn::computeZmpDerivatives(model, workspace, motion.q, zero, zero, kickdyn::ZmpSettings<double>{},
+                                       wrong_zmp_size) == Status::DimensionMismatch);
 }
 
 TEMPLATE_TEST_CASE("float derivatives follow the double derivatives", "[dynamics][derivatives]", float, double) {
@@ -305,6 +306,12 @@ TEMPLATE_TEST_CASE("float derivatives follow the double derivatives", "[dynamics
   CHECK_THAT(actual.dwrench_dqd, IsApprox(expected.dwrench_dqd.template cast<TestType>().eval(), tol * scale(expected.dwrench_dqd)));
   CHECK_THAT(actual.dzmp_dq, IsApprox(expected.dzmp_dq.template cast<TestType>().eval(), tol * scale(expected.dzmp_dq)));
   CHECK_THAT(actual.dzmp_dqdd, IsApprox(expected.dzmp_dqdd.template cast<TestType>().eval(), tol));
+  kickdyn::ZmpOnlyDerivatives<TestType> zmp_only(model);
+  REQUIRE(kickdyn::computeZmpDerivatives(model, workspace, q, qd, qdd, kickdyn::ZmpSettings<TestType>{}, zmp_only) ==
+          Status::Ok);
+  CHECK_THAT(zmp_only.dzmp_dq, IsApprox(expected.dzmp_dq.template cast<TestType>().eval(), tol * scale(expected.dzmp_dq)));
+  CHECK_THAT(zmp_only.dzmp_dqd, IsApprox(expected.dzmp_dqd.template cast<TestType>().eval(), tol * scale(expected.dzmp_dqd)));
+  CHECK_THAT(zmp_only.dzmp_dqdd, IsApprox(expected.dzmp_dqdd.template cast<TestType>().eval(), tol));
 }
 
 TEST_CASE("axis-aligned trees (permutation dynamics frames): derivatives equal differences and AutoDiff",

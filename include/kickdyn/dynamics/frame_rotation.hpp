@@ -33,6 +33,48 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> timesTransposed(const Eigen::Mat
                                      r(0, 2) * x(0) + r(1, 2) * x(1) + r(2, 2) * x(2));
 }
 
+/// 3-vector arithmetic written out, for the same reason: inside the flattened passes GCC -O2 leaves some of Eigen's
+/// expression assignments as calls, depending on which other code instantiates them.
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE void addTo(Eigen::Matrix<Scalar, 3, 1>& target, const Eigen::Matrix<Scalar, 3, 1>& x) {
+  target(0) += x(0);
+  target(1) += x(1);
+  target(2) += x(2);
+}
+
+/// a + b
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> vadd(const Eigen::Matrix<Scalar, 3, 1>& a,
+                                                     const Eigen::Matrix<Scalar, 3, 1>& b) {
+  return Eigen::Matrix<Scalar, 3, 1>(a(0) + b(0), a(1) + b(1), a(2) + b(2));
+}
+
+/// a − b
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> vsub(const Eigen::Matrix<Scalar, 3, 1>& a,
+                                                     const Eigen::Matrix<Scalar, 3, 1>& b) {
+  return Eigen::Matrix<Scalar, 3, 1>(a(0) - b(0), a(1) - b(1), a(2) - b(2));
+}
+
+/// k a
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> vscale(const Scalar& k, const Eigen::Matrix<Scalar, 3, 1>& a) {
+  return Eigen::Matrix<Scalar, 3, 1>(k * a(0), k * a(1), k * a(2));
+}
+
+/// a × b
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> vcross(const Eigen::Matrix<Scalar, 3, 1>& a,
+                                                       const Eigen::Matrix<Scalar, 3, 1>& b) {
+  return Eigen::Matrix<Scalar, 3, 1>(a(1) * b(2) - a(2) * b(1), a(2) * b(0) - a(0) * b(2), a(0) * b(1) - a(1) * b(0));
+}
+
+/// a · b
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE Scalar vdot(const Eigen::Matrix<Scalar, 3, 1>& a, const Eigen::Matrix<Scalar, 3, 1>& b) {
+  return a(0) * b(0) + a(1) * b(1) + a(2) * b(2);
+}
+
 template <AxisInParent kAxis>
 using AxisTag = std::integral_constant<AxisInParent, kAxis>;
 

@@ -16,11 +16,14 @@
 #include "kickdyn/config.hpp"
 #include "kickdyn/dynamics/body_frame_newton_euler.hpp"
 #include "kickdyn/dynamics/frame_rotation.hpp"
+#include "kickdyn/dynamics/ground_wrench.hpp"
+#include "kickdyn/dynamics/zmp.hpp"
 #include "kickdyn/kinematics/forward.hpp"
 #include "kickdyn/model/model.hpp"
 #include "kickdyn/model/workspace.hpp"
 #include "kickdyn/spatial/sin_cos.hpp"
 #include "kickdyn/spatial/symmetric_matrix3.hpp"
+#include "kickdyn/status.hpp"
 
 namespace kickdyn {
 namespace detail {
@@ -33,12 +36,25 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> permutedAxes(const DynamicsFrame
   if constexpr (kAxis == AxisInParent::Z) {
     axes = parent_axes;
   } else if constexpr (kAxis == AxisInParent::X) {
-    axes << parent_axes.col(1), parent_axes.col(2), parent_axes.col(0);
+    for (int k = 0; k < 3; ++k) {
+      axes(k, 0) = parent_axes(k, 1);
+      axes(k, 1) = parent_axes(k, 2);
+      axes(k, 2) = parent_axes(k, 0);
+    }
   } else if constexpr (kAxis == AxisInParent::Y) {
-    axes << parent_axes.col(2), parent_axes.col(0), parent_axes.col(1);
+    for (int k = 0; k < 3; ++k) {
+      axes(k, 0) = parent_axes(k, 2);
+      axes(k, 1) = parent_axes(k, 0);
+      axes(k, 2) = parent_axes(k, 1);
+    }
   } else {
     for (int k = 0; k < 3; ++k) {
-      axes.col(k) = times(parent_axes, Eigen::Matrix<Scalar, 3, 1>(frame.parent_R_frame.col(k)));
+      const Eigen::Matrix<Scalar, 3, 1> column =
+          times(parent_axes, Eigen::Matrix<Scalar, 3, 1>(frame.parent_R_frame(0, k), frame.parent_R_frame(1, k),
+                                                        frame.parent_R_frame(2, k)));
+      axes(0, k) = column(0);
+      axes(1, k) = column(1);
+      axes(2, k) = column(2);
     }
   }
   return axes;
@@ -65,10 +81,10 @@ EIGEN_ALWAYS_INLINE void derivativeOutward(const DynamicsFrame<Scalar>& frame, c
   // The origin r is fixed in the parent: velocity v + ω×r, acceleration a + ω̇×r + ω×(ω×r).
   if (!frame.at_parent_origin) {
     const Vector3& r = frame.parent_p_frame;
-    const Vector3 omega_r = parent_omega.cross(r);
-    origin_velocity += omega_r;
-    origin_acceleration += parent_omega_dot.cross(r) + parent_omega.cross(omega_r);
-    sole_p += times(parent.sole_R_frame, r);
+    const Vector3 omega_r = vcross(parent_omega, r);
+    addTo(origin_velocity, omega_r);
+    addTo(origin_acceleration, vadd(vcross(parent_omega_dot, r), vcross(parent_omega, omega_r)));
+    addTo(sole_p, times(parent.sole_R_frame, r));
   }
   Vector3 omega = intoFrame<kAxis>(frame, c, s, parent_omega);
   omega(2) += theta_dot;
@@ -83,17 +99,17 @@ EIGEN_ALWAYS_INLINE void derivativeOutward(const DynamicsFrame<Scalar>& frame, c
   const Scalar m = frame.mass;
   const Vector3& h = frame.first_moment;
   const SymmetricMatrix3<Scalar>& j = frame.rotational_inertia;
-  const Vector3 omega_h = omega.cross(h);
+  const Vector3 omega_h = vcross(omega, h);
   const Vector3 spin = j * omega;
-  const Vector3 f = m * a + omega_dot.cross(h) + omega.cross(omega_h);
-  const Vector3 n = j * omega_dot + omega.cross(spin) + h.cross(a);
-  const Vector3 linear_momentum = m * v + omega_h;
-  const Vector3 angular_momentum = spin + h.cross(v);
+  const Vector3 f = vadd(vadd(vscale(m, a), vcross(omega_dot, h)), vcross(omega, omega_h));
+  const Vector3 n = vadd(vadd(j * omega_dot, vcross(omega, spin)), vcross(h, a));
+  const Vector3 linear_momentum = vadd(vscale(m, v), omega_h);
+  const Vector3 angular_momentum = vadd(spin, vcross(h, v));
   // [ω×, J] entry by entry (its diagonal is 2(ω×J)_aa), then the terms in v.
   const Scalar t1 = omega(1) * j.xz;
   const Scalar t2 = omega(2) * j.xy;
   const Scalar t3 = omega(0) * j.yz;
-  const Scalar hv = h.dot(v);
+  const Scalar hv = vdot(h, v);
   const Scalar two(2);
   SymmetricMatrix3<Scalar> rate;
   rate.xx = two * (t1 - t2 + hv - v(0) * h(0));
@@ -108,9 +124,11 @@ EIGEN_ALWAYS_INLINE void derivativeOutward(const DynamicsFrame<Scalar>& frame, c
   state.origin_velocity = v;
   state.origin_acceleration = a;
   state.sole_p_frame = sole_p;
-  state.sole_R_frame.col(0) = c * axes.col(0) + s * axes.col(1);
-  state.sole_R_frame.col(1) = c * axes.col(1) - s * axes.col(0);
-  state.sole_R_frame.col(2) = axes.col(2);
+  for (int k = 0; k < 3; ++k) {
+    state.sole_R_frame(k, 0) = c * axes(k, 0) + s * axes(k, 1);
+    state.sole_R_frame(k, 1) = c * axes(k, 1) - s * axes(k, 0);
+    state.sole_R_frame(k, 2) = axes(k, 2);
+  }
   state.force = f;
   state.moment = n;
   state.subtree_linear_momentum = linear_momentum;
@@ -127,28 +145,27 @@ EIGEN_ALWAYS_INLINE void writeSoleColumn(const Eigen::Matrix<Scalar, 3, 3>& scal
                                          const Eigen::Matrix<Scalar, 3, 1>& n, const Eigen::Matrix<Scalar, 3, 1>& f,
                                          bool assign, Column&& column) {
   const Eigen::Matrix<Scalar, 3, 1> sole_f = times(scaled_axes, f);
-  const Eigen::Matrix<Scalar, 3, 1> sole_n = times(scaled_axes, n) + sole_p.cross(sole_f);
-  if (assign) {
-    column.template head<3>() = sole_n;
-    column.template tail<3>() = sole_f;
-  } else {
-    column.template head<3>() += sole_n;
-    column.template tail<3>() += sole_f;
+  const Eigen::Matrix<Scalar, 3, 1> sole_n = vadd(times(scaled_axes, n), vcross(sole_p, sole_f));
+  for (int k = 0; k < 3; ++k) {
+    if (assign) {
+      column(k) = sole_n(k);
+      column(k + 3) = sole_f(k);
+    } else {
+      column(k) += sole_n(k);
+      column(k + 3) += sole_f(k);
+    }
   }
 }
 
-/// Inward step of body j, its subtree sums complete: the three columns in its frame (S = e_z, u = S × v_j),
+/// The columns of body j, its subtree sums complete (S = e_z, u = S × v_j):
 ///   ∂W/∂θ̈ = I^c S,   ∂W/∂θ̇ = İ^c S − 2 I^c u + S ×* h^c,
 ///   ∂W/∂θ = S ×* F − I^c (S × a_j − u × v_j) − u ×* h^c − İ^c u,
-/// written out for S = e_z (with ḣ^c = p^c, the subtree's linear momentum), turned into the sole frame; then the sums
-/// moved into the parent's frame and added to its own.
-// kickdyn ZMP-derivative note, eqs. (D1)–(D3) and Sect. 4 (backward pass)
-template <AxisInParent kAxis, typename Scalar, typename Jacobian>
-EIGEN_ALWAYS_INLINE void derivativeInward(const DynamicsFrame<Scalar>& frame, const BodyFrameState<Scalar>& state,
-                                          BodyFrameState<Scalar>& parent, Jacobian& dwrench_dq,
-                                          Jacobian& dwrench_dqd, Jacobian& dwrench_dqdd) {
+/// written out for S = e_z (with ḣ^c = p^c, the subtree's linear momentum), in the dynamics frame.
+// kickdyn ZMP-derivative note, eqs. (D1)–(D3)
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE void frameColumns(const DynamicsFrame<Scalar>& frame, const BodyFrameState<Scalar>& state,
+                                      FrameColumns<Scalar>& columns) {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
   const Vector3& w = state.angular_velocity;
   const Vector3& v = state.origin_velocity;
   const Vector3& w_dot = state.angular_acceleration;
@@ -164,80 +181,101 @@ EIGEN_ALWAYS_INLINE void derivativeInward(const DynamicsFrame<Scalar>& frame, co
   const Scalar two(2);
 
   // (D1): I^c e_z = (J e_z; −h × e_z).
-  const Vector3 dqdd_n(j.xz, j.yz, j.zz);
-  const Vector3 dqdd_f(-h(1), h(0), Scalar(0));
+  columns.dqdd_n = Vector3(j.xz, j.yz, j.zz);
+  columns.dqdd_f = Vector3(-h(1), h(0), Scalar(0));
   // (D2) with u = (u_ω; u_v) = (−ω_y, ω_x, 0; −v_y, v_x, 0): I^c u = (J u_ω + h × u_v; m u_v − h × u_ω).
   const Vector3 iu_n(-j.xx * w(1) + j.xy * w(0) - h(2) * v(0), -j.xy * w(1) + j.yy * w(0) - h(2) * v(1),
                      -j.xz * w(1) + j.yz * w(0) + h(0) * v(0) + h(1) * v(1));
   const Vector3 iu_f(h(2) * w(0) - m * v(1), h(2) * w(1) + m * v(0), -(h(0) * w(0) + h(1) * w(1)));
-  const Vector3 dqd_n = Vector3(rate.xz - l(1), rate.yz + l(0), rate.zz) - two * iu_n;
-  const Vector3 dqd_f = two * (Vector3(-p(1), p(0), Scalar(0)) - iu_f);
+  // Expressions into locals first: GCC -O2 leaves Eigen's assignment of an expression to a member as a call here.
+  const Vector3 dqd_n = vsub(Vector3(rate.xz - l(1), rate.yz + l(0), rate.zz), vscale(two, iu_n));
+  const Vector3 dqd_f = vscale(two, vsub(Vector3(-p(1), p(0), Scalar(0)), iu_f));
+  columns.dqd_n = dqd_n;
+  columns.dqd_f = dqd_f;
   // (D3): the base change b = S × a_j − u × v_j (spatial acceleration a_j = (ω̇; a − ω × v)), then
   // u ×* h^c + İ^c u = (u_ω × L + dJ u_ω; 2 u_ω × p).
   const Vector3 b_w(-w_dot(1) - w(0) * w(2), w_dot(0) - w(1) * w(2), w(0) * w(0) + w(1) * w(1));
   const Vector3 b_v(-a(1) - two * w(0) * v(2), a(0) - two * w(1) * v(2), two * (w(0) * v(0) + w(1) * v(1)));
-  const Vector3 ib_n = j * b_w + h.cross(b_v);
-  const Vector3 ib_f = m * b_v - h.cross(b_w);
+  const Vector3 ib_n = vadd(j * b_w, vcross(h, b_v));
+  const Vector3 ib_f = vsub(vscale(m, b_v), vcross(h, b_w));
   const Vector3 bias_n(w(0) * l(2) - rate.xx * w(1) + rate.xy * w(0), w(1) * l(2) - rate.xy * w(1) + rate.yy * w(0),
                        -(w(1) * l(1) + w(0) * l(0)) - rate.xz * w(1) + rate.yz * w(0));
   const Vector3 bias_f(two * w(0) * p(2), two * w(1) * p(2), -two * (w(1) * p(1) + w(0) * p(0)));
-  const Vector3 dq_n = Vector3(-n(1), n(0), Scalar(0)) - ib_n - bias_n;
-  const Vector3 dq_f = Vector3(-f(1), f(0), Scalar(0)) - ib_f - bias_f;
+  const Vector3 dq_n = vsub(vsub(Vector3(-n(1), n(0), Scalar(0)), ib_n), bias_n);
+  const Vector3 dq_f = vsub(vsub(Vector3(-f(1), f(0), Scalar(0)), ib_f), bias_f);
+  columns.dq_n = dq_n;
+  columns.dq_f = dq_f;
+}
 
-  const Matrix3 scaled_axes = frame.multiplier * state.sole_R_frame;
-  const Vector3& sole_p = state.sole_p_frame;
-  writeSoleColumn(scaled_axes, sole_p, dqdd_n, dqdd_f, frame.assigns_columns, dwrench_dqdd.col(frame.coordinate));
-  writeSoleColumn(scaled_axes, sole_p, dqd_n, dqd_f, frame.assigns_columns, dwrench_dqd.col(frame.coordinate));
-  writeSoleColumn(scaled_axes, sole_p, dq_n, dq_f, frame.assigns_columns, dwrench_dq.col(frame.coordinate));
-
-  // Into the parent's frame: forces and momenta turn and gain r × (·); J moves to the parent's origin with
-  // k = h + m r/2, dJ with k = ḣ = p.
+/// The subtree sums of body j moved into the parent's frame and added to its own: forces and momenta turn and gain
+/// r × (·); J moves to the parent's origin with k = h + m r/2, dJ with k = ḣ = p.
+// kickdyn ZMP-derivative note, Sect. 4 (backward pass)
+template <AxisInParent kAxis, typename Scalar>
+EIGEN_ALWAYS_INLINE void addSumsToParent(const DynamicsFrame<Scalar>& frame, const BodyFrameState<Scalar>& state,
+                                         BodyFrameState<Scalar>& parent) {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   const Scalar c = state.cos_theta;
   const Scalar s = state.sin_theta;
-  const Vector3 parent_f = intoParent<kAxis>(frame, c, s, f);
-  Vector3 parent_n = intoParent<kAxis>(frame, c, s, n);
-  const bool root_parent = frame.parent == 0;
+  const Vector3 parent_f = intoParent<kAxis>(frame, c, s, state.force);
+  Vector3 parent_n = intoParent<kAxis>(frame, c, s, state.moment);
   if (!frame.at_parent_origin) {
-    parent_n += frame.parent_p_frame.cross(parent_f);
+    addTo(parent_n, vcross(frame.parent_p_frame, parent_f));
   }
-  parent.force += parent_f;
-  parent.moment += parent_n;
-  if (root_parent) {
+  addTo(parent.force, parent_f);
+  addTo(parent.moment, parent_n);
+  if (frame.parent == 0) {
     return;  // the root keeps only the wrench
   }
+  const Scalar two(2);
   const FrameTurn<Scalar> turn{c, s, c * c - s * s, two * c * s};
-  const Vector3 parent_p = intoParent<kAxis>(frame, c, s, p);
-  Vector3 parent_l = intoParent<kAxis>(frame, c, s, l);
-  Vector3 parent_h = intoParent<kAxis>(frame, c, s, h);
-  SymmetricMatrix3<Scalar> parent_j = intoParent<kAxis>(frame, turn, j);
-  SymmetricMatrix3<Scalar> parent_rate = intoParent<kAxis>(frame, turn, rate);
+  const Vector3 parent_p = intoParent<kAxis>(frame, c, s, state.subtree_linear_momentum);
+  Vector3 parent_l = intoParent<kAxis>(frame, c, s, state.subtree_angular_momentum);
+  Vector3 parent_h = intoParent<kAxis>(frame, c, s, state.subtree_first_moment);
+  SymmetricMatrix3<Scalar> parent_j = intoParent<kAxis>(frame, turn, state.subtree_rotational_inertia);
+  SymmetricMatrix3<Scalar> parent_rate = intoParent<kAxis>(frame, turn, state.subtree_rotational_inertia_rate);
   if (!frame.at_parent_origin) {
-    const Vector3 r = frame.parent_p_frame;
-    const Vector3 half_mass_r = (Scalar(0.5) * m) * r;
-    const Vector3 k = parent_h + half_mass_r;
+    const Vector3& r = frame.parent_p_frame;
+    const Vector3 half_mass_r = vscale(Scalar(Scalar(0.5) * frame.subtree_mass), r);
+    const Vector3 k = vadd(parent_h, half_mass_r);
     parent_j = parent_j.shifted(k, r);
     parent_rate = parent_rate.shifted(parent_p, r);
-    parent_h = k + half_mass_r;
-    parent_l += r.cross(parent_p);
+    parent_h = vadd(k, half_mass_r);
+    addTo(parent_l, vcross(r, parent_p));
   }
-  parent.subtree_linear_momentum += parent_p;
-  parent.subtree_angular_momentum += parent_l;
-  parent.subtree_first_moment += parent_h;
+  addTo(parent.subtree_linear_momentum, parent_p);
+  addTo(parent.subtree_angular_momentum, parent_l);
+  addTo(parent.subtree_first_moment, parent_h);
   parent.subtree_rotational_inertia += parent_j;
   parent.subtree_rotational_inertia_rate += parent_rate;
 }
 
-/// Fills dwrench_* (6×n, sole frame) and returns the ground wrench (τ; f) in `moment`, `force`. Uses
-/// workspace.body_frame; every column is assigned (no zeroing needed).
-// kickdyn ZMP-derivative note, Sect. 4 (one forward and one backward pass)
-template <typename Scalar, typename Jacobian>
-KICKDYN_FLATTEN void wrenchDerivativePass(const Model<Scalar>& model, Workspace<Scalar>& workspace,
-                                          const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& qd,
-                                          const ConstVectorRef<Scalar>& qdd,
-                                          const Eigen::Matrix<Scalar, 3, 1>& gravity, Jacobian& dwrench_dq,
-                                          Jacobian& dwrench_dqd, Jacobian& dwrench_dqdd,
-                                          Eigen::Matrix<Scalar, 3, 1>& moment,
-                                          Eigen::Matrix<Scalar, 3, 1>& force) noexcept {
+/// Inward step of body j for the full 6×n derivatives: its columns turned into the sole frame with the frame's pose
+/// (assigned or added), then its sums moved into the parent.
+template <AxisInParent kAxis, typename Scalar, typename Jacobian>
+EIGEN_ALWAYS_INLINE void derivativeInward(const DynamicsFrame<Scalar>& frame, const BodyFrameState<Scalar>& state,
+                                          BodyFrameState<Scalar>& parent, Jacobian& dwrench_dq,
+                                          Jacobian& dwrench_dqd, Jacobian& dwrench_dqdd) {
+  FrameColumns<Scalar> columns;
+  frameColumns(frame, state, columns);
+  Eigen::Matrix<Scalar, 3, 3> scaled_axes;
+  for (int k = 0; k < 9; ++k) {
+    scaled_axes(k) = frame.multiplier * state.sole_R_frame(k);
+  }
+  const Eigen::Matrix<Scalar, 3, 1>& sole_p = state.sole_p_frame;
+  const bool assign = frame.assigns_columns;
+  writeSoleColumn(scaled_axes, sole_p, columns.dqdd_n, columns.dqdd_f, assign, dwrench_dqdd.col(frame.coordinate));
+  writeSoleColumn(scaled_axes, sole_p, columns.dqd_n, columns.dqd_f, assign, dwrench_dqd.col(frame.coordinate));
+  writeSoleColumn(scaled_axes, sole_p, columns.dq_n, columns.dq_f, assign, dwrench_dq.col(frame.coordinate));
+  addSumsToParent<kAxis>(frame, state, parent);
+}
+
+/// The outward pass: every body's motion, pose, wrench and the seeds of its subtree sums (the root's: its weight).
+// Luh, Walker & Paul 1980 (outward recursion); kickdyn ZMP-derivative note, Sect. 4 (forward pass)
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE void derivativeOutwardPass(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+                                               const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& qd,
+                                               const ConstVectorRef<Scalar>& qdd,
+                                               const Eigen::Matrix<Scalar, 3, 1>& gravity) {
   auto& states = workspace.body_frame;
   BodyFrameState<Scalar>& root = states[0];
   root.angular_velocity.setZero();
@@ -263,7 +301,22 @@ KICKDYN_FLATTEN void wrenchDerivativePass(const Model<Scalar>& model, Workspace<
       derivativeOutward<decltype(axis)::value>(frame, parent, state, theta_dot, theta_ddot);
     });
   }
-  for (Eigen::Index i = count - 1; i >= 1; --i) {
+}
+
+/// Fills dwrench_* (6×n, sole frame) and returns the ground wrench (τ; f) in `moment`, `force`. Uses
+/// workspace.body_frame; every column is assigned (no zeroing needed).
+// kickdyn ZMP-derivative note, Sect. 4 (one forward and one backward pass)
+template <typename Scalar, typename Jacobian>
+KICKDYN_FLATTEN void wrenchDerivativePass(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+                                          const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& qd,
+                                          const ConstVectorRef<Scalar>& qdd,
+                                          const Eigen::Matrix<Scalar, 3, 1>& gravity, Jacobian& dwrench_dq,
+                                          Jacobian& dwrench_dqd, Jacobian& dwrench_dqdd,
+                                          Eigen::Matrix<Scalar, 3, 1>& moment,
+                                          Eigen::Matrix<Scalar, 3, 1>& force) noexcept {
+  derivativeOutwardPass(model, workspace, q, qd, qdd, gravity);
+  auto& states = workspace.body_frame;
+  for (Eigen::Index i = model.numBodies() - 1; i >= 1; --i) {
     const DynamicsFrame<Scalar>& frame = model.dynamicsFrame(i);
     const BodyFrameState<Scalar>& state = states[static_cast<std::size_t>(i)];
     BodyFrameState<Scalar>& parent = states[static_cast<std::size_t>(frame.parent)];
@@ -271,8 +324,77 @@ KICKDYN_FLATTEN void wrenchDerivativePass(const Model<Scalar>& model, Workspace<
       derivativeInward<decltype(axis)::value>(frame, state, parent, dwrench_dq, dwrench_dqd, dwrench_dqdd);
     });
   }
-  moment = root.moment;
-  force = root.force;
+  moment = states[0].moment;
+  force = states[0].force;
+}
+
+/// The ZMP and its 2×n derivatives without the 6×n wrench derivatives: the backward pass keeps each joint's three
+/// columns in its dynamics frame, and once the wrench (hence the ZMP z and f_z) is known, each column's ZMP rows are
+/// ∂p_x = −τ^z_y / f_z, ∂p_y = τ^z_x / f_z with τ^z = R (n − d × f) the column's moment about z (d = Rᵀ(z − p)
+/// is z in the frame) — the quotient rule of eq. (10) for a moment about the ZMP instead of the sole origin.
+/// Returns the status of the ZMP; without ground contact the wrench is valid and the ZMP and dzmp_* are NaN.
+// Wenk & Röfer 2014, eqs. (9), (10); kickdyn ZMP-derivative note, Sects. 4, 5
+template <typename Scalar, typename ZmpJacobian>
+KICKDYN_FLATTEN Status zmpDerivativePass(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+                                         const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& qd,
+                                         const ConstVectorRef<Scalar>& qdd,
+                                         const Eigen::Matrix<Scalar, 3, 1>& gravity,
+                                         const Scalar& min_vertical_force, GroundWrench<Scalar>& wrench,
+                                         Eigen::Matrix<Scalar, 2, 1>& zmp, ZmpJacobian& dzmp_dq,
+                                         ZmpJacobian& dzmp_dqd, ZmpJacobian& dzmp_dqdd) noexcept {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  derivativeOutwardPass(model, workspace, q, qd, qdd, gravity);
+  auto& states = workspace.body_frame;
+  const Eigen::Index count = model.numBodies();
+  for (Eigen::Index i = count - 1; i >= 1; --i) {
+    const DynamicsFrame<Scalar>& frame = model.dynamicsFrame(i);
+    BodyFrameState<Scalar>& state = states[static_cast<std::size_t>(i)];
+    BodyFrameState<Scalar>& parent = states[static_cast<std::size_t>(frame.parent)];
+    frameColumns(frame, state, state.frame_columns);
+    withAxis(frame.axis_in_parent, [&](auto axis) { addSumsToParent<decltype(axis)::value>(frame, state, parent); });
+  }
+  wrench.moment = states[0].moment;
+  wrench.force = states[0].force;
+  const Status status = zmpFromWrench(wrench, min_vertical_force, zmp);
+  if (status != Status::Ok) {
+    dzmp_dq.setConstant(quietNaN<Scalar>());
+    dzmp_dqd.setConstant(quietNaN<Scalar>());
+    dzmp_dqdd.setConstant(quietNaN<Scalar>());
+    return status;
+  }
+  const Scalar inverse_fz = Scalar(1) / wrench.force(2);
+  for (Eigen::Index i = count - 1; i >= 1; --i) {
+    const DynamicsFrame<Scalar>& frame = model.dynamicsFrame(i);
+    const BodyFrameState<Scalar>& state = states[static_cast<std::size_t>(i)];
+    const Eigen::Matrix<Scalar, 3, 3>& axes = state.sole_R_frame;
+    const Vector3 d = timesTransposed(axes, Vector3(zmp(0) - state.sole_p_frame(0), zmp(1) - state.sole_p_frame(1),
+                                                    -state.sole_p_frame(2)));
+    // Rows 0 and 1 of R, scaled by the chain-rule multiplier and ±1/f_z.
+    const Scalar scale = frame.multiplier * inverse_fz;
+    const Vector3 x_row(scale * axes(0, 0), scale * axes(0, 1), scale * axes(0, 2));
+    const Vector3 y_row(-scale * axes(1, 0), -scale * axes(1, 1), -scale * axes(1, 2));
+    const FrameColumns<Scalar>& columns = state.frame_columns;
+    const Vector3 dq_moment = vsub(columns.dq_n, vcross(d, columns.dq_f));
+    const Vector3 dqd_moment = vsub(columns.dqd_n, vcross(d, columns.dqd_f));
+    const Vector3 dqdd_moment = vsub(columns.dqdd_n, vcross(d, columns.dqdd_f));
+    const Eigen::Index col = frame.coordinate;
+    if (frame.assigns_columns) {
+      dzmp_dq(0, col) = vdot(y_row, dq_moment);
+      dzmp_dq(1, col) = vdot(x_row, dq_moment);
+      dzmp_dqd(0, col) = vdot(y_row, dqd_moment);
+      dzmp_dqd(1, col) = vdot(x_row, dqd_moment);
+      dzmp_dqdd(0, col) = vdot(y_row, dqdd_moment);
+      dzmp_dqdd(1, col) = vdot(x_row, dqdd_moment);
+    } else {
+      dzmp_dq(0, col) += vdot(y_row, dq_moment);
+      dzmp_dq(1, col) += vdot(x_row, dq_moment);
+      dzmp_dqd(0, col) += vdot(y_row, dqd_moment);
+      dzmp_dqd(1, col) += vdot(x_row, dqd_moment);
+      dzmp_dqdd(0, col) += vdot(y_row, dqdd_moment);
+      dzmp_dqdd(1, col) += vdot(x_row, dqdd_moment);
+    }
+  }
+  return Status::Ok;
 }
 
 }  // namespace detail

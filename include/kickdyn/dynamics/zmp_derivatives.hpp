@@ -53,6 +53,27 @@ class ZmpDerivatives {
   ZmpJacobian dzmp_dqdd;        ///< ∂p/∂q̈
 };
 
+/// Result buffers of the ZMP-only computeZmpDerivatives: the wrench, the ZMP and its 2×n derivatives, without the
+/// 6×n wrench derivatives (which that call does not form). Sized for one Model in the constructor.
+template <typename Scalar>
+class ZmpOnlyDerivatives {
+ public:
+  using ZmpJacobian = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+
+  explicit ZmpOnlyDerivatives(const Model<Scalar>& model)
+      : dzmp_dq(2, model.numCoordinates()), dzmp_dqd(2, model.numCoordinates()), dzmp_dqdd(2, model.numCoordinates()) {
+    dzmp_dq.setZero();
+    dzmp_dqd.setZero();
+    dzmp_dqdd.setZero();
+  }
+
+  GroundWrench<Scalar> wrench;                                      ///< the ground wrench itself
+  Eigen::Matrix<Scalar, 2, 1> zmp = Eigen::Matrix<Scalar, 2, 1>::Zero();  ///< [m], NaN without ground contact
+  ZmpJacobian dzmp_dq;    ///< ∂p/∂q [m/rad], NaN without ground contact
+  ZmpJacobian dzmp_dqd;   ///< ∂p/∂q̇
+  ZmpJacobian dzmp_dqdd;  ///< ∂p/∂q̈
+};
+
 namespace detail {
 
 /// ∂p/∂x from ∂W/∂x by the quotient rule: ∂p_x = −(∂τ_y + p_x ∂f_z)/f_z, ∂p_y = (∂τ_x − p_y ∂f_z)/f_z.
@@ -108,6 +129,34 @@ KICKDYN_FLATTEN Status computeZmpDerivatives(const Model<Scalar>& model, Workspa
   detail::zmpJacobianFromWrenchJacobian(result.dwrench_dqd, result.zmp, inverse_fz, result.dzmp_dqd);
   detail::zmpJacobianFromWrenchJacobian(result.dwrench_dqdd, result.zmp, inverse_fz, result.dzmp_dqdd);
   return Status::Ok;
+}
+
+/// Ground wrench, ZMP and the ZMP's first derivatives only (the rows the ZMP needs, not the 6×n wrench
+/// derivatives): the same passes as above, with each joint's columns turned into ZMP columns by the moment about
+/// the ZMP (detail::zmpDerivativePass). Same statuses as the full call.
+// Wenk & Röfer 2014, eqs. (9), (10); kickdyn ZMP-derivative note, Sects. 3–5
+template <typename Scalar>
+KICKDYN_FLATTEN Status computeZmpDerivatives(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+                                             const detail::ConstVectorRef<Scalar>& q,
+                                             const detail::ConstVectorRef<Scalar>& qd,
+                                             const detail::ConstVectorRef<Scalar>& qdd,
+                                             const ZmpSettings<Scalar>& settings,
+                                             ZmpOnlyDerivatives<Scalar>& result) noexcept {
+  const Status input_status = detail::checkMotion(model, q, qd, qdd);
+  if (input_status != Status::Ok) {
+    return input_status;
+  }
+  if (result.dzmp_dq.cols() != model.numCoordinates() || result.dzmp_dqd.cols() != model.numCoordinates() ||
+      result.dzmp_dqdd.cols() != model.numCoordinates() ||
+      static_cast<Eigen::Index>(workspace.body_frame.size()) != model.numBodies()) {
+    return Status::DimensionMismatch;
+  }
+  if (!detail::allFiniteScalars(settings.gravity) || !isFinite(settings.min_vertical_force_ratio)) {
+    return Status::InvalidInput;
+  }
+  return detail::zmpDerivativePass(model, workspace, q, qd, qdd, settings.gravity,
+                                   minimumVerticalForce(model, settings), result.wrench, result.zmp, result.dzmp_dq,
+                                   result.dzmp_dqd, result.dzmp_dqdd);
 }
 
 }  // namespace kickdyn

@@ -29,6 +29,18 @@ struct BodyState {
   MotionVector<Scalar> acceleration = MotionVector<Scalar>::Zero();  ///< (ω̇; v̇_O) [rad/s²; m/s²]
 };
 
+/// The three derivative columns of one joint in its dynamics frame, each a wrench (n about the frame origin; f).
+template <typename Scalar>
+struct FrameColumns {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  Vector3 dq_n = Vector3::Zero();    ///< ∂W/∂θ [N m/rad]
+  Vector3 dq_f = Vector3::Zero();    ///< [N/rad]
+  Vector3 dqd_n = Vector3::Zero();   ///< ∂W/∂θ̇
+  Vector3 dqd_f = Vector3::Zero();
+  Vector3 dqdd_n = Vector3::Zero();  ///< ∂W/∂θ̈
+  Vector3 dqdd_f = Vector3::Zero();
+};
+
 /// Per body, for the ground-wrench pass (dynamics/body_frame_newton_euler.hpp: in the body frame) and the derivative
 /// pass (dynamics/wrench_derivative_pass.hpp: in the dynamics frame, model/dynamics_frame.hpp); the sole frame for
 /// the root. Vectors about the frame origin; accelerations include the fictitious base acceleration −g.
@@ -52,6 +64,7 @@ struct BodyFrameState {
   SymmetricMatrix3<Scalar> subtree_rotational_inertia_rate;  ///< Σ dJ_i/dt [kg m²/s]
   Vector3 subtree_angular_momentum = Vector3::Zero();  ///< [kg m²/s]
   Vector3 subtree_linear_momentum = Vector3::Zero();   ///< also the rate of the subtree's first moment [kg m/s]
+  FrameColumns<Scalar> frame_columns;  ///< the joint's columns, kept by the ZMP-only derivative pass
 };
 
 template <typename Scalar>

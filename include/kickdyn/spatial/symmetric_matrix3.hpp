@@ -82,7 +82,7 @@ struct SymmetricMatrix3 {
   /// inertia's rate.
   // Featherstone 2008, eq. (2.63) (parallel-axis theorem), written for the difference of the two points
   EIGEN_ALWAYS_INLINE SymmetricMatrix3 shifted(const Vector3& k, const Vector3& r) const {
-    const Scalar kr = k.dot(r);
+    const Scalar kr = k(0) * r(0) + k(1) * r(1) + k(2) * r(2);
     const Scalar two_kr = kr + kr;
     const Scalar k0r0 = k(0) * r(0);
     const Scalar k1r1 = k(1) * r(1);
