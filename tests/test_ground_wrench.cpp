@@ -50,9 +50,9 @@ TEST_CASE("ground wrench equals a body-coordinate RNEA", "[dynamics]") {
   }
 }
 
-TEST_CASE("body-frame and sole-frame passes give the same ground wrench", "[dynamics]") {
-  // computeGroundWrench runs the body-frame Newton–Euler pass, computeZmpDerivatives the sole-frame spatial pass: two
-  // algorithms that share only the Model.
+TEST_CASE("body-frame and dynamics-frame passes give the same ground wrench", "[dynamics]") {
+  // computeGroundWrench runs the body-frame Newton–Euler pass, computeZmpDerivatives (both overloads) the
+  // dynamics-frame derivative pass with its subtree sums: two algorithms that share only the Model.
   kickdyn::ZmpSettings<double> settings;
   settings.gravity = Eigen::Vector3d(-0.4, 0.25, -9.81);
   for (TreeShape shape : kShapes) {
@@ -71,6 +71,10 @@ TEST_CASE("body-frame and sole-frame passes give the same ground wrench", "[dyna
             kickdyn::computeZmpDerivatives(model, workspace, motion.q, motion.qd, motion.qdd, settings, derivatives);
         REQUIRE((status == Status::Ok || status == Status::NoGroundContact));
         CHECK_THAT(wrench.spatial(), IsApprox(derivatives.wrench.spatial(), 1e-12, 1e-12));
+        kickdyn::ZmpOnlyDerivatives<double> zmp_only(model);
+        CHECK(kickdyn::computeZmpDerivatives(model, workspace, motion.q, motion.qd, motion.qdd, settings, zmp_only) ==
+              status);
+        CHECK_THAT(wrench.spatial(), IsApprox(zmp_only.wrench.spatial(), 1e-12, 1e-12));
       }
     }
   }

@@ -1,6 +1,7 @@
 /// @file wrench_derivative_pass.hpp
 /// The two passes behind computeZmpDerivatives: the ground wrench and its 6×n derivatives with respect to every
-/// coordinate's angle, rate and acceleration, with the subtree sums kept in each body's dynamics frame.
+/// coordinate's angle, rate and acceleration, with the subtree sums kept in each body's dynamics frame; and the
+/// ZMP-only variant (zmpDerivativePass), which forms the 2×n ZMP rows from the same columns without the 6×n ones.
 ///
 /// Why dynamics frames (model/dynamics_frame.hpp): there the joint's motion subspace is S = (e_z; 0), so the
 /// derivative columns (D1)–(D3) of the kickdyn ZMP-derivative note need no spatial cross product with S and read
