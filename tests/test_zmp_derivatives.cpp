@@ -21,7 +21,7 @@ using kickdyn::test::TreeShape;
 
 namespace {
 
-const TreeShape kShapes[] = {TreeShape::Chain, TreeShape::Star, TreeShape::Binary, TreeShape::Humanoid,
+const TreeShape kTreeShapes[] = {TreeShape::Chain, TreeShape::Star, TreeShape::Binary, TreeShape::Humanoid,
                              TreeShape::RandomRecursive};
 
 /// (τ; f; p) as one vector, the function whose Jacobian the analytic code gives.
@@ -125,7 +125,7 @@ void checkAgainstAutoDiff(const kickdyn::RobotDescription& robot, const std::str
 }  // namespace
 
 TEST_CASE("wrench and ZMP derivatives equal central differences", "[dynamics][derivatives]") {
-  for (TreeShape shape : kShapes) {
+  for (TreeShape shape : kTreeShapes) {
     for (std::uint32_t seed = 1; seed <= 3; ++seed) {
       kickdyn::test::RandomTreeOptions options;
       options.shape = shape;
@@ -161,7 +161,7 @@ TEST_CASE("wrench and ZMP derivatives equal central differences", "[dynamics][de
 }
 
 TEST_CASE("wrench and ZMP derivatives equal forward-mode automatic differentiation", "[dynamics][derivatives]") {
-  for (TreeShape shape : kShapes) {
+  for (TreeShape shape : kTreeShapes) {
     kickdyn::test::RandomTreeOptions options;
     options.shape = shape;
     options.links = 11;
@@ -316,7 +316,7 @@ TEMPLATE_TEST_CASE("float derivatives follow the double derivatives", "[dynamics
 
 TEST_CASE("axis-aligned trees (permutation dynamics frames): derivatives equal differences and AutoDiff",
           "[dynamics][derivatives]") {
-  for (TreeShape shape : kShapes) {
+  for (TreeShape shape : kTreeShapes) {
     kickdyn::test::RandomTreeOptions options;
     options.shape = shape;
     options.links = 11;

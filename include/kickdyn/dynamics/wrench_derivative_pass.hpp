@@ -290,13 +290,17 @@ EIGEN_ALWAYS_INLINE void derivativeOutwardPass(const Model<Scalar>& model, Works
   root.moment = -root_inertia.first_moment.cross(gravity);
 
   const Eigen::Index count = model.numBodies();
+  // sin/cos of every joint first, so that their independent polynomial chains overlap (body_frame_newton_euler.hpp).
   for (Eigen::Index i = 1; i < count; ++i) {
     const DynamicsFrame<Scalar>& frame = model.dynamicsFrame(i);
     BodyFrameState<Scalar>& state = states[static_cast<std::size_t>(i)];
-    const Scalar theta = frame.multiplier * q(frame.coordinate) + frame.offset;
+    sinCos(Scalar(frame.multiplier * q(frame.coordinate) + frame.offset), state.sin_theta, state.cos_theta);
+  }
+  for (Eigen::Index i = 1; i < count; ++i) {
+    const DynamicsFrame<Scalar>& frame = model.dynamicsFrame(i);
+    BodyFrameState<Scalar>& state = states[static_cast<std::size_t>(i)];
     const Scalar theta_dot = frame.multiplier * qd(frame.coordinate);
     const Scalar theta_ddot = frame.multiplier * qdd(frame.coordinate);
-    sinCos(theta, state.sin_theta, state.cos_theta);
     const BodyFrameState<Scalar>& parent = states[static_cast<std::size_t>(frame.parent)];
     withAxis(frame.axis_in_parent, [&](auto axis) {
       derivativeOutward<decltype(axis)::value>(frame, parent, state, theta_dot, theta_ddot);
