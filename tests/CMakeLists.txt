@@ -10,52 +10,41 @@ target_compile_features(kickdyn_test_main PUBLIC cxx_std_17)
 add_library(kickdyn_test_support OBJECT support/allocation_counter.cpp)
 target_link_libraries(kickdyn_test_support PUBLIC kickdyn::kickdyn)
 
-# kickdyn_add_test(<name> <sources...> [LIBS <libs...>]): one executable, its Catch2 cases discovered into ctest.
+# kickdyn_add_test(<name> <sources...> [LIBS <libs...>]): one test program, its Catch2 cases discovered into ctest
+# as "<name>:<case>". A program of several sources is compiled as ONE unity translation unit: the files of one area
+# instantiate the same heavy templates (models, the DARE, the engine) and the allocation proofs call exactly the
+# functions the other files test, so one instantiation serves them all (the tests compile in about 40 % of the
+# time of one program per file, docs/benchmarks.md). The first source must be the one that includes support/no_allocation.hpp first, if any
+# (it must precede every Eigen include of the unity file; the header stops the build otherwise).
 function(kickdyn_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE kickdyn::kickdyn kickdyn_warnings kickdyn_test_main kickdyn_test_support
     Catch2::Catch2 ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE BATCH UNITY_BUILD_BATCH_SIZE 0)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "unit;${ARG_LABELS}")
 endfunction()
 
+# Alone: each defines something before its first Eigen include (the allocation hooks, an Eigen plugin).
 kickdyn_add_test(test_config test_config.cpp)
 kickdyn_add_test(test_eigen_plugin test_eigen_plugin.cpp)
 
 # --- trajectory and kick (foundation issue) ---
-kickdyn_add_test(test_bezier test_bezier.cpp)
-kickdyn_add_test(test_clamped_bspline test_clamped_bspline.cpp)
-kickdyn_add_test(test_centripetal_timing test_centripetal_timing.cpp)
-kickdyn_add_test(test_kick_foot_trajectory test_kick_foot_trajectory.cpp)
-kickdyn_add_test(test_nao_kick_geometry test_nao_kick_geometry.cpp)
-kickdyn_add_test(test_trajectory_allocation test_trajectory_allocation.cpp)
+kickdyn_add_test(test_trajectory test_trajectory_allocation.cpp test_bezier.cpp test_clamped_bspline.cpp
+  test_centripetal_timing.cpp test_kick_foot_trajectory.cpp test_nao_kick_geometry.cpp)
 # --- spatial algebra, model, dynamics (balance estimation) ---
-kickdyn_add_test(test_spatial test_spatial.cpp)
-kickdyn_add_test(test_model test_model.cpp)
-kickdyn_add_test(test_ground_wrench test_ground_wrench.cpp)
-kickdyn_add_test(test_zmp_derivatives test_zmp_derivatives.cpp)
-kickdyn_add_test(test_dynamics_allocation test_dynamics_allocation.cpp)
-kickdyn_add_test(test_nao_dynamics test_nao_dynamics.cpp)
-kickdyn_add_test(test_nao_model test_nao_model.cpp)
+kickdyn_add_test(test_dynamics test_dynamics_allocation.cpp test_spatial.cpp test_model.cpp test_ground_wrench.cpp
+  test_zmp_derivatives.cpp test_nao_dynamics.cpp test_nao_model.cpp)
 if(KICKDYN_HAS_URDF)
   kickdyn_add_test(test_urdf test_urdf.cpp LIBS kickdyn::urdf)
 endif()
 # --- control (balance control) ---
-kickdyn_add_test(test_dare test_dare.cpp)
-kickdyn_add_test(test_finite_horizon_lqr test_finite_horizon_lqr.cpp)
-kickdyn_add_test(test_preview_controller test_preview_controller.cpp)
-kickdyn_add_test(test_zmp_lqr_balancer test_zmp_lqr_balancer.cpp)
-kickdyn_add_test(test_control_allocation test_control_allocation.cpp)
-kickdyn_add_test(test_zmp_lqr_balancer_nao test_zmp_lqr_balancer_nao.cpp)
-# --- kinematics (engine issue) ---
-kickdyn_add_test(test_nao_leg_ik test_nao_leg_ik.cpp)
-kickdyn_add_test(test_com_ik test_com_ik.cpp)
-kickdyn_add_test(test_kinematics_allocation test_kinematics_allocation.cpp)
+kickdyn_add_test(test_control test_control_allocation.cpp test_dare.cpp test_finite_horizon_lqr.cpp
+  test_preview_controller.cpp test_zmp_lqr_balancer.cpp test_zmp_lqr_balancer_nao.cpp)
 # --- estimation (engine issue) ---
-kickdyn_add_test(test_kalman_filter test_kalman_filter.cpp)
-kickdyn_add_test(test_joint_motion_estimator test_joint_motion_estimator.cpp)
-kickdyn_add_test(test_estimation_allocation test_estimation_allocation.cpp)
-# --- engine (engine issue) ---
-kickdyn_add_test(test_engine_allocation test_engine_allocation.cpp)
-kickdyn_add_test(test_kick_engine test_kick_engine.cpp)
+kickdyn_add_test(test_estimation test_estimation_allocation.cpp test_kalman_filter.cpp
+  test_joint_motion_estimator.cpp)
+# --- kinematics and the engine (engine issue): the engine runs the leg and COM IK ---
+kickdyn_add_test(test_engine test_engine_allocation.cpp test_kinematics_allocation.cpp test_nao_leg_ik.cpp
+  test_com_ik.cpp test_kick_engine.cpp)

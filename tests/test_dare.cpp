@@ -96,7 +96,8 @@ TEMPLATE_TEST_CASE("DARE in float rounds the double solution", "[dare]", float, 
   kickdyn::DareSolution<TestType, 4, 1> solution;
   REQUIRE(kickdyn::solveDare(A, B, Q, R, solution) == Status::Ok);
   const MatrixXd reference = kickdyn::test::riccatiIterationToConvergence(
-      A.template cast<double>(), B.template cast<double>(), Q.template cast<double>(), R.template cast<double>());
+      A.template cast<double>(), B.template cast<double>(), Q.template cast<double>(),
+      MatrixXd::Constant(1, 1, double(R(0, 0))));  // (not MatrixXd(R): GCC 12 -Warray-bounds false positive on 1×1)
   CHECK_THAT(MatrixXd(solution.X.template cast<double>()),
              IsApprox(reference, 0.0, std::max(1e-10, 10.0 * double(Eigen::NumTraits<TestType>::epsilon()))));
 }
@@ -106,13 +107,14 @@ TEST_CASE("DARE refuses bad input with the right status", "[dare]") {
   const Eigen::Vector2d B(0.0, 1.0);
   const Eigen::Matrix2d Q = Eigen::Matrix2d::Identity();
   const Eigen::Matrix<double, 1, 1> R = Eigen::Matrix<double, 1, 1>::Constant(1.0);
+  const MatrixXd dynamicR = MatrixXd::Constant(1, 1, 1.0);  // not MatrixXd(R): GCC 12 -Warray-bounds false positive
   kickdyn::DareSolution<double, 2, 1> solution;
   kickdyn::DareSolution<double, Eigen::Dynamic, Eigen::Dynamic> dynamic;
 
   SECTION("sizes") {
-    CHECK(kickdyn::solveDare(MatrixXd::Identity(2, 3), MatrixXd(B), MatrixXd(Q), MatrixXd(R), dynamic) ==
+    CHECK(kickdyn::solveDare(MatrixXd::Identity(2, 3), MatrixXd(B), MatrixXd(Q), dynamicR, dynamic) ==
           Status::DimensionMismatch);
-    CHECK(kickdyn::solveDare(MatrixXd(A), MatrixXd::Ones(3, 1), MatrixXd(Q), MatrixXd(R), dynamic) ==
+    CHECK(kickdyn::solveDare(MatrixXd(A), MatrixXd::Ones(3, 1), MatrixXd(Q), dynamicR, dynamic) ==
           Status::DimensionMismatch);
     CHECK(kickdyn::solveDare(MatrixXd(A), MatrixXd(B), MatrixXd(Q), MatrixXd::Identity(2, 2), dynamic) ==
           Status::DimensionMismatch);

@@ -3,12 +3,14 @@
 #include "allocation_counter.hpp"
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 
 namespace {
 std::atomic<std::size_t> allocationCount{0};
 std::atomic<std::size_t> eigenAssertions{0};
+std::atomic<int> scopeDepth{0};  // open NoAllocationScopes
 
 void* tryAllocate(std::size_t size, std::size_t alignment) noexcept {
   allocationCount.fetch_add(1, std::memory_order_relaxed);
@@ -32,7 +34,16 @@ void* allocate(std::size_t size, std::size_t alignment) {
 
 namespace kickdyn::test {
 std::size_t globalAllocationCount() noexcept { return allocationCount.load(std::memory_order_relaxed); }
-void recordEigenAssertion() noexcept { eigenAssertions.fetch_add(1, std::memory_order_relaxed); }
+void failEigenAssertion(const char* expression, const char* file, int line) noexcept {
+  if (scopeDepth.load(std::memory_order_relaxed) > 0) {
+    eigenAssertions.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  std::fprintf(stderr, "%s:%d: Eigen assertion failed: %s\n", file, line, expression);
+  std::abort();
+}
+void enterNoAllocationScope() noexcept { scopeDepth.fetch_add(1, std::memory_order_relaxed); }
+void leaveNoAllocationScope() noexcept { scopeDepth.fetch_sub(1, std::memory_order_relaxed); }
 std::size_t eigenAssertionCount() noexcept { return eigenAssertions.load(std::memory_order_relaxed); }
 }  // namespace kickdyn::test
 

@@ -27,6 +27,7 @@
 #include "kickdyn/spatial/inertia.hpp"
 #include "kickdyn/spatial/transform.hpp"
 
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <stdexcept>
@@ -171,9 +172,7 @@ class Model {
 namespace detail {
 
 /// A rotation taking e_z to the unit vector `axis`; an exact signed permutation for the coordinate axes ±e_k.
-// A template (always Vector3d) so that FromTwoVectors' SVD is compiled only where a Model is built.
-template <typename Vector3 = Eigen::Vector3d>
-Eigen::Matrix3d rotationFromZTo(const Vector3& axis) {
+inline Eigen::Matrix3d rotationFromZTo(const Eigen::Vector3d& axis) {
   for (int k = 0; k < 3; ++k) {
     for (double sign : {1.0, -1.0}) {
       if ((axis - sign * Eigen::Vector3d::Unit(k)).cwiseAbs().maxCoeff() < 1e-12) {
@@ -188,7 +187,16 @@ Eigen::Matrix3d rotationFromZTo(const Vector3& axis) {
       }
     }
   }
-  return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+  // Any other axis: the branch-free orthonormal basis (b1, b2, axis) of Duff et al. 2017, Listing 3; exact to
+  // rounding for every unit axis (no division by a vanishing 1 + a_z).
+  const double sign = std::copysign(1.0, axis.z());
+  const double a = -1.0 / (sign + axis.z());
+  const double b = axis.x() * axis.y() * a;
+  Eigen::Matrix3d c;
+  c.col(0) << 1.0 + sign * axis.x() * axis.x() * a, sign * b, -sign * axis.x();
+  c.col(1) << b, sign + axis.y() * axis.y() * a, -axis.y();
+  c.col(2) = axis;
+  return c;
 }
 
 /// If `r` is a signed permutation (one ±1 per column, zeros elsewhere, to 1e-14), column k of r is
