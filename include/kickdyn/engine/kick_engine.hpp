@@ -634,7 +634,7 @@ class KickEngine {
   nao::ComIk<Scalar> ik_;
   PreviewController<Scalar> preview_;
   ZmpLqrBalancer<Scalar> lqr_;
-  ZmpDerivatives<Scalar> derivatives_;
+  ZmpOnlyDerivatives<Scalar> derivatives_;  // the LQR needs only the ZMP rows
   SupportLegJointColumns columns_;
   KickFootTrajectory<Scalar> trajectory_;
   Polygon single_support_;
