@@ -7,6 +7,10 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
   set(KICKDYN_IS_TOP_LEVEL ON)
 endif()
 
+# The 32-bit NAO V5 build (preset nao-v5-qemu, .ci/run, docs/nao.md) turns off KICKDYN_WITH_URDF (no 32-bit urdfdom
+# in Debian here: test_urdf is the one test program left out), KICKDYN_BUILD_BENCHMARKS (no 32-bit Google Benchmark)
+# and KICKDYN_BUILD_EXAMPLES (their CLI tests start the programs through sh, which cannot execute a 32-bit program on
+# CI's machines; the emulator wraps only a test's own first command). Every other test runs there under qemu.
 option(KICKDYN_BUILD_TESTS "Build the tests" ${KICKDYN_IS_TOP_LEVEL})
 option(KICKDYN_BUILD_EXAMPLES "Build the example programs" ${KICKDYN_IS_TOP_LEVEL})
 option(KICKDYN_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" ${KICKDYN_IS_TOP_LEVEL})
