@@ -71,12 +71,12 @@ void BM_NaoWrenchZmp(benchmark::State& state) {
   }
 }
 
-/// The "ZMP + all 2×72 derivatives": the ZMP-only call (ZmpOnlyDerivatives), which forms the ZMP rows
-/// directly and not the 6×72 wrench derivatives; BM_NaoWrenchAndZmpDerivatives times the full call.
-void BM_NaoZmpDerivatives(benchmark::State& state) {
+/// One computeZmpDerivatives overload per repetition, chosen by the result type.
+template <typename Derivatives>
+void timeZmpDerivatives(benchmark::State& state) {
   const auto& nao_state = nao();
   kickdyn::Workspace<double> workspace(nao_state.model);
-  kickdyn::ZmpOnlyDerivatives<double> derivatives(nao_state.model);
+  Derivatives derivatives(nao_state.model);
   const kickdyn::ZmpSettings<double> settings;
   for (auto _ : state) {
     benchmark::DoNotOptimize(kickdyn::computeZmpDerivatives(nao_state.model, workspace, nao_state.q, nao_state.qd,
@@ -86,18 +86,13 @@ void BM_NaoZmpDerivatives(benchmark::State& state) {
   }
 }
 
+/// The "ZMP + all 2×72 derivatives": the ZMP-only call (ZmpOnlyDerivatives), which forms the ZMP rows
+/// directly and not the 6×72 wrench derivatives; BM_NaoWrenchAndZmpDerivatives times the full call.
+void BM_NaoZmpDerivatives(benchmark::State& state) { timeZmpDerivatives<kickdyn::ZmpOnlyDerivatives<double>>(state); }
+
 /// Wrench, ZMP, the 6×72 wrench derivatives and the 2×72 ZMP derivatives (ZmpDerivatives).
 void BM_NaoWrenchAndZmpDerivatives(benchmark::State& state) {
-  const auto& nao_state = nao();
-  kickdyn::Workspace<double> workspace(nao_state.model);
-  kickdyn::ZmpDerivatives<double> derivatives(nao_state.model);
-  const kickdyn::ZmpSettings<double> settings;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(kickdyn::computeZmpDerivatives(nao_state.model, workspace, nao_state.q, nao_state.qd,
-                                                            nao_state.qdd, settings, derivatives));
-    benchmark::DoNotOptimize(derivatives.dzmp_dq.data());
-    benchmark::ClobberMemory();
-  }
+  timeZmpDerivatives<kickdyn::ZmpDerivatives<double>>(state);
 }
 
 #ifdef KICKDYN_BENCH_HAS_KDL
