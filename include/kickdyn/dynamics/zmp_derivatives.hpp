@@ -76,6 +76,26 @@ class ZmpOnlyDerivatives {
 
 namespace detail {
 
+/// The checks both computeZmpDerivatives overloads make before their passes: the motion (checkMotion), the result
+/// buffers' sizes (`result_sized`) and the workspace, the settings.
+template <typename Scalar>
+Status checkDerivativeInputs(const Model<Scalar>& model, const Workspace<Scalar>& workspace,
+                             const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& qd,
+                             const ConstVectorRef<Scalar>& qdd, const ZmpSettings<Scalar>& settings,
+                             bool result_sized) noexcept {
+  const Status input_status = checkMotion(model, q, qd, qdd);
+  if (input_status != Status::Ok) {
+    return input_status;
+  }
+  if (!result_sized || static_cast<Eigen::Index>(workspace.body_frame.size()) != model.numBodies()) {
+    return Status::DimensionMismatch;
+  }
+  if (!allFiniteScalars(settings.gravity) || !isFinite(settings.min_vertical_force_ratio)) {
+    return Status::InvalidInput;
+  }
+  return Status::Ok;
+}
+
 /// ∂p/∂x from ∂W/∂x by the quotient rule: ∂p_x = −(∂τ_y + p_x ∂f_z)/f_z, ∂p_y = (∂τ_x − p_y ∂f_z)/f_z.
 // Wenk & Röfer 2014, eq. (10)
 template <typename Scalar>
@@ -103,16 +123,11 @@ KICKDYN_FLATTEN Status computeZmpDerivatives(const Model<Scalar>& model, Workspa
                              const detail::ConstVectorRef<Scalar>& q, const detail::ConstVectorRef<Scalar>& qd,
                              const detail::ConstVectorRef<Scalar>& qdd, const ZmpSettings<Scalar>& settings,
                              ZmpDerivatives<Scalar>& result) noexcept {
-  const Status input_status = detail::checkMotion(model, q, qd, qdd);
+  const bool sized = result.dwrench_dq.cols() == model.numCoordinates() &&
+                     result.dzmp_dq.cols() == model.numCoordinates();
+  const Status input_status = detail::checkDerivativeInputs(model, workspace, q, qd, qdd, settings, sized);
   if (input_status != Status::Ok) {
     return input_status;
-  }
-  if (result.dwrench_dq.cols() != model.numCoordinates() || result.dzmp_dq.cols() != model.numCoordinates() ||
-      static_cast<Eigen::Index>(workspace.body_frame.size()) != model.numBodies()) {
-    return Status::DimensionMismatch;
-  }
-  if (!detail::allFiniteScalars(settings.gravity) || !isFinite(settings.min_vertical_force_ratio)) {
-    return Status::InvalidInput;
   }
   detail::wrenchDerivativePass(model, workspace, q, qd, qdd, settings.gravity, result.dwrench_dq, result.dwrench_dqd,
                                result.dwrench_dqdd, result.wrench.moment, result.wrench.force);
@@ -142,17 +157,12 @@ KICKDYN_FLATTEN Status computeZmpDerivatives(const Model<Scalar>& model, Workspa
                                              const detail::ConstVectorRef<Scalar>& qdd,
                                              const ZmpSettings<Scalar>& settings,
                                              ZmpOnlyDerivatives<Scalar>& result) noexcept {
-  const Status input_status = detail::checkMotion(model, q, qd, qdd);
+  const bool sized = result.dzmp_dq.cols() == model.numCoordinates() &&
+                     result.dzmp_dqd.cols() == model.numCoordinates() &&
+                     result.dzmp_dqdd.cols() == model.numCoordinates();
+  const Status input_status = detail::checkDerivativeInputs(model, workspace, q, qd, qdd, settings, sized);
   if (input_status != Status::Ok) {
     return input_status;
-  }
-  if (result.dzmp_dq.cols() != model.numCoordinates() || result.dzmp_dqd.cols() != model.numCoordinates() ||
-      result.dzmp_dqdd.cols() != model.numCoordinates() ||
-      static_cast<Eigen::Index>(workspace.body_frame.size()) != model.numBodies()) {
-    return Status::DimensionMismatch;
-  }
-  if (!detail::allFiniteScalars(settings.gravity) || !isFinite(settings.min_vertical_force_ratio)) {
-    return Status::InvalidInput;
   }
   return detail::zmpDerivativePass(model, workspace, q, qd, qdd, settings.gravity,
                                    minimumVerticalForce(model, settings), result.wrench, result.zmp, result.dzmp_dq,
