@@ -135,7 +135,13 @@ EIGEN_ALWAYS_INLINE void derivativeOutward(const DynamicsFrame<Scalar>& frame, c
   state.subtree_linear_momentum = linear_momentum;
   state.subtree_angular_momentum = angular_momentum;
   state.subtree_rotational_inertia_rate = rate;
-  state.subtree_rotational_inertia = j;
+  // Entry by entry: GCC -O2 copies the whole struct with `rep movs`, which is slow to start.
+  state.subtree_rotational_inertia.xx = j.xx;
+  state.subtree_rotational_inertia.yy = j.yy;
+  state.subtree_rotational_inertia.zz = j.zz;
+  state.subtree_rotational_inertia.xy = j.xy;
+  state.subtree_rotational_inertia.xz = j.xz;
+  state.subtree_rotational_inertia.yz = j.yz;
   state.subtree_first_moment = h;
 }
 
@@ -158,12 +164,20 @@ EIGEN_ALWAYS_INLINE void writeSoleColumn(const Eigen::Matrix<Scalar, 3, 3>& scal
   }
 }
 
+/// d × (x, y, 0)
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> crossWithPlanar(const Eigen::Matrix<Scalar, 3, 1>& d, const Scalar& x,
+                                                                const Scalar& y) {
+  return Eigen::Matrix<Scalar, 3, 1>(-d(2) * y, d(2) * x, d(0) * y - d(1) * x);
+}
+
 /// The columns of body j, its subtree sums complete (S = e_z, u = S × v_j):
 ///   ∂W/∂θ̈ = I^c S,   ∂W/∂θ̇ = İ^c S − 2 I^c u + S ×* h^c,
 ///   ∂W/∂θ = S ×* F − I^c (S × a_j − u × v_j) − u ×* h^c − İ^c u,
-/// written out for S = e_z (with ḣ^c = p^c, the subtree's linear momentum), in the dynamics frame.
+/// written out for S = e_z (with ḣ^c = p^c, the subtree's linear momentum), in the dynamics frame. Without
+/// kAccelerationColumn the (D1) column is left as it is (the ZMP-only pass reads it from the subtree sums).
 // kickdyn ZMP-derivative note, eqs. (D1)–(D3)
-template <typename Scalar>
+template <bool kAccelerationColumn = true, typename Scalar>
 EIGEN_ALWAYS_INLINE void frameColumns(const DynamicsFrame<Scalar>& frame, const BodyFrameState<Scalar>& state,
                                       FrameColumns<Scalar>& columns) {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
@@ -182,8 +196,10 @@ EIGEN_ALWAYS_INLINE void frameColumns(const DynamicsFrame<Scalar>& frame, const 
   const Scalar two(2);
 
   // (D1): I^c e_z = (J e_z; −h × e_z).
-  columns.dqdd_n = Vector3(j.xz, j.yz, j.zz);
-  columns.dqdd_f = Vector3(-h(1), h(0), Scalar(0));
+  if constexpr (kAccelerationColumn) {
+    columns.dqdd_n = Vector3(j.xz, j.yz, j.zz);
+    columns.dqdd_f = Vector3(-h(1), h(0), Scalar(0));
+  }
   // (D2) with u = (u_ω; u_v) = (−ω_y, ω_x, 0; −v_y, v_x, 0): I^c u = (J u_ω + h × u_v; m u_v − h × u_ω).
   const Vector3 iu_n(-j.xx * w(1) + j.xy * w(0) - h(2) * v(0), -j.xy * w(1) + j.yy * w(0) - h(2) * v(1),
                      -j.xz * w(1) + j.yz * w(0) + h(0) * v(0) + h(1) * v(1));
@@ -355,7 +371,7 @@ KICKDYN_FLATTEN Status zmpDerivativePass(const Model<Scalar>& model, Workspace<S
     const DynamicsFrame<Scalar>& frame = model.dynamicsFrame(i);
     BodyFrameState<Scalar>& state = states[static_cast<std::size_t>(i)];
     BodyFrameState<Scalar>& parent = states[static_cast<std::size_t>(frame.parent)];
-    frameColumns(frame, state, state.frame_columns);
+    frameColumns<false>(frame, state, state.frame_columns);
     withAxis(frame.axis_in_parent, [&](auto axis) { addSumsToParent<decltype(axis)::value>(frame, state, parent); });
   }
   wrench.moment = states[0].moment;
@@ -381,7 +397,10 @@ KICKDYN_FLATTEN Status zmpDerivativePass(const Model<Scalar>& model, Workspace<S
     const FrameColumns<Scalar>& columns = state.frame_columns;
     const Vector3 dq_moment = vsub(columns.dq_n, vcross(d, columns.dq_f));
     const Vector3 dqd_moment = vsub(columns.dqd_n, vcross(d, columns.dqd_f));
-    const Vector3 dqdd_moment = vsub(columns.dqdd_n, vcross(d, columns.dqdd_f));
+    // (D1) = (J e_z; −h × e_z) from the subtree sums; its force has no z component.
+    const Vector3& h = state.subtree_first_moment;
+    const SymmetricMatrix3<Scalar>& j = state.subtree_rotational_inertia;
+    const Vector3 dqdd_moment = vsub(Vector3(j.xz, j.yz, j.zz), crossWithPlanar(d, -h(1), h(0)));
     const Eigen::Index col = frame.coordinate;
     if (frame.assigns_columns) {
       dzmp_dq(0, col) = vdot(y_row, dq_moment);
