@@ -13,6 +13,7 @@
 #include "support/central_difference.hpp"
 #include "support/random_tree.hpp"
 
+#include <cmath>
 #include <limits>
 
 using kickdyn::Status;
@@ -340,6 +341,54 @@ TEST_CASE("axis-aligned trees (permutation dynamics frames): derivatives equal d
       }
     }
   }
+}
+
+TEST_CASE("SymmetricMatrix3::rotatedAboutX is Rx M Rx transposed", "[dynamics][derivatives]") {
+  const Eigen::Matrix3d a = kickdyn::test::randomMotion(3, 9).q.reshaped(3, 3);
+  const Eigen::Matrix3d m = a + a.transpose();
+  const double beta = 0.7;
+  const Eigen::Matrix3d rx = Eigen::AngleAxisd(beta, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const auto rotated = kickdyn::SymmetricMatrix3<double>::fromMatrix(m).rotatedAboutX(
+      std::cos(beta), std::sin(beta), std::cos(2 * beta), std::sin(2 * beta));
+  CHECK_THAT(rotated.matrix(), IsApprox(Eigen::Matrix3d(rx * m * rx.transpose()), 1e-15, 1e-15));
+}
+
+TEST_CASE("axes in coordinate planes (tilted dynamics frames): derivatives equal differences and AutoDiff",
+          "[dynamics][derivatives]") {
+  // Axis-aligned joint placements, and every second joint's axis turned inside a coordinate plane: those joints get
+  // InYZPlane/InZXPlane/InXYPlane frames (a permutation times a constant Rx(β)), as the NAO's 45° joints do.
+  int tilted = 0;
+  for (TreeShape shape : kTreeShapes) {
+    kickdyn::test::RandomTreeOptions options;
+    options.shape = shape;
+    options.links = 11;
+    options.with_mimic = true;
+    options.axis_aligned = true;
+    auto robot = kickdyn::test::randomTree(80 + static_cast<std::uint32_t>(shape), options);
+    for (std::size_t j = 0; j < robot.joints.size(); j += 2) {
+      const int k = static_cast<int>(j % 3);
+      const double angle = 0.3 + 0.4 * static_cast<double>(j);
+      robot.joints[j].axis = std::cos(angle) * Eigen::Vector3d::Unit((k + 1) % 3) +
+                             std::sin(angle) * Eigen::Vector3d::Unit((k + 2) % 3);
+    }
+    for (const std::string root : {"link0", "link7"}) {
+      INFO(robot.name << " rooted at " << root);
+      const kickdyn::Model<double> model(robot, root, kickdyn::MimicHandling::Independent);
+      for (Eigen::Index i = 1; i < model.numBodies(); ++i) {
+        tilted += kickdyn::isTilted(model.dynamicsFrame(i).axis_in_parent) ? 1 : 0;
+      }
+      const auto motion = supportedMotion(model, 23);
+      checkAgainstAutoDiff(robot, root, kickdyn::MimicHandling::Independent, motion, 1e-11);
+      kickdyn::Workspace<double> workspace(model);
+      kickdyn::ZmpDerivatives<double> derivatives(model);
+      REQUIRE(kickdyn::computeZmpDerivatives(model, workspace, motion.q, motion.qd, motion.qdd,
+                                             kickdyn::ZmpSettings<double>{}, derivatives) == Status::Ok);
+      const auto fd_q = kickdyn::test::centralDifferenceJacobian(
+          [&](const Eigen::VectorXd& x) { return wrenchAndZmp(model, x, motion.qd, motion.qdd); }, motion.q, 1e-5);
+      CHECK(relativeError(analytic(derivatives).dq, fd_q) < 1e-7);
+    }
+  }
+  CHECK(tilted >= 10);
 }
 
 TEST_CASE("NAO: analytic derivatives equal AutoDiff of the wrench pass", "[dynamics][derivatives][nao]") {

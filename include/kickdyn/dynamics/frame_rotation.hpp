@@ -1,6 +1,7 @@
 /// @file frame_rotation.hpp
 /// Moving vectors and symmetric matrices between a body's dynamics frame and its parent's (model/dynamics_frame.hpp):
-/// parent_R_frame(θ) = P Rz(θ) with the constant P, a cyclic permutation for AxisInParent::X, Y and Z.
+/// parent_R_frame(θ) = P Rz(θ) with the constant P, a cyclic permutation for AxisInParent::X, Y and Z, and a cyclic
+/// permutation times Rx(β) for InYZPlane, InZXPlane and InXYPlane.
 ///
 /// Each function is a template on the AxisInParent value, so that the permutation costs nothing; withAxis turns
 /// the run-time value into the template argument once per body.
@@ -91,6 +92,15 @@ EIGEN_ALWAYS_INLINE void withAxis(AxisInParent axis, Step&& step) {
     case AxisInParent::Y:
       step(AxisTag<AxisInParent::Y>{});
       break;
+    case AxisInParent::InYZPlane:
+      step(AxisTag<AxisInParent::InYZPlane>{});
+      break;
+    case AxisInParent::InZXPlane:
+      step(AxisTag<AxisInParent::InZXPlane>{});
+      break;
+    case AxisInParent::InXYPlane:
+      step(AxisTag<AxisInParent::InXYPlane>{});
+      break;
     case AxisInParent::Oblique:
       step(AxisTag<AxisInParent::Oblique>{});
       break;
@@ -101,15 +111,21 @@ EIGEN_ALWAYS_INLINE void withAxis(AxisInParent axis, Step&& step) {
 template <AxisInParent kAxis, typename Scalar>
 EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> intoFrame(const DynamicsFrame<Scalar>& frame, const Scalar& c,
                                                           const Scalar& s, const Eigen::Matrix<Scalar, 3, 1>& x) {
+  constexpr AxisInParent kPermutation = permutationOf(kAxis);
   Eigen::Matrix<Scalar, 3, 1> j;
-  if constexpr (kAxis == AxisInParent::Z) {
+  if constexpr (kPermutation == AxisInParent::Z) {
     j = x;
-  } else if constexpr (kAxis == AxisInParent::X) {
+  } else if constexpr (kPermutation == AxisInParent::X) {
     j << x(1), x(2), x(0);
-  } else if constexpr (kAxis == AxisInParent::Y) {
+  } else if constexpr (kPermutation == AxisInParent::Y) {
     j << x(2), x(0), x(1);
   } else {
     j = timesTransposed(frame.parent_R_frame, x);
+  }
+  if constexpr (isTilted(kAxis)) {
+    const Scalar& tc = frame.tilt_cos;
+    const Scalar& ts = frame.tilt_sin;
+    j = Eigen::Matrix<Scalar, 3, 1>(j(0), tc * j(1) + ts * j(2), tc * j(2) - ts * j(1));
   }
   return Eigen::Matrix<Scalar, 3, 1>(c * j(0) + s * j(1), c * j(1) - s * j(0), j(2));
 }
@@ -118,12 +134,18 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> intoFrame(const DynamicsFrame<Sc
 template <AxisInParent kAxis, typename Scalar>
 EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> intoParent(const DynamicsFrame<Scalar>& frame, const Scalar& c,
                                                            const Scalar& s, const Eigen::Matrix<Scalar, 3, 1>& y) {
-  const Eigen::Matrix<Scalar, 3, 1> j(c * y(0) - s * y(1), s * y(0) + c * y(1), y(2));
-  if constexpr (kAxis == AxisInParent::Z) {
+  Eigen::Matrix<Scalar, 3, 1> j(c * y(0) - s * y(1), s * y(0) + c * y(1), y(2));
+  constexpr AxisInParent kPermutation = permutationOf(kAxis);
+  if constexpr (isTilted(kAxis)) {
+    const Scalar& tc = frame.tilt_cos;
+    const Scalar& ts = frame.tilt_sin;
+    j = Eigen::Matrix<Scalar, 3, 1>(j(0), tc * j(1) - ts * j(2), ts * j(1) + tc * j(2));
+  }
+  if constexpr (kPermutation == AxisInParent::Z) {
     return j;
-  } else if constexpr (kAxis == AxisInParent::X) {
+  } else if constexpr (kPermutation == AxisInParent::X) {
     return Eigen::Matrix<Scalar, 3, 1>(j(2), j(0), j(1));
-  } else if constexpr (kAxis == AxisInParent::Y) {
+  } else if constexpr (kPermutation == AxisInParent::Y) {
     return Eigen::Matrix<Scalar, 3, 1>(j(1), j(2), j(0));
   } else {
     return times(frame.parent_R_frame, j);
@@ -144,13 +166,17 @@ template <AxisInParent kAxis, typename Scalar>
 EIGEN_ALWAYS_INLINE SymmetricMatrix3<Scalar> intoParent(const DynamicsFrame<Scalar>& frame,
                                                         const FrameTurn<Scalar>& turn,
                                                         const SymmetricMatrix3<Scalar>& m) {
-  const SymmetricMatrix3<Scalar> t = m.rotatedAboutZ(turn.c, turn.s, turn.c2, turn.s2);
+  SymmetricMatrix3<Scalar> t = m.rotatedAboutZ(turn.c, turn.s, turn.c2, turn.s2);
+  constexpr AxisInParent kPermutation = permutationOf(kAxis);
+  if constexpr (isTilted(kAxis)) {
+    t = t.rotatedAboutX(frame.tilt_cos, frame.tilt_sin, frame.tilt_cos2, frame.tilt_sin2);
+  }
   // Entry (a, b) of t goes to (π(a), π(b)) with P e_a = e_π(a).
-  if constexpr (kAxis == AxisInParent::Z) {
+  if constexpr (kPermutation == AxisInParent::Z) {
     return t;
-  } else if constexpr (kAxis == AxisInParent::X) {
+  } else if constexpr (kPermutation == AxisInParent::X) {
     return {t.zz, t.xx, t.yy, t.xz, t.yz, t.xy};
-  } else if constexpr (kAxis == AxisInParent::Y) {
+  } else if constexpr (kPermutation == AxisInParent::Y) {
     return {t.yy, t.zz, t.xx, t.yz, t.xy, t.xz};
   } else {
     return t.rotated(frame.parent_R_frame);

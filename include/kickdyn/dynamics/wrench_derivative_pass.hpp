@@ -29,20 +29,21 @@
 namespace kickdyn {
 namespace detail {
 
-/// R_λ P: the parent's sole-frame axes permuted into the frame's at θ = 0.
+/// R_λ P: the parent's sole-frame axes permuted (and tilted) into the frame's at θ = 0.
 template <AxisInParent kAxis, typename Scalar>
 EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> permutedAxes(const DynamicsFrame<Scalar>& frame,
                                                              const Eigen::Matrix<Scalar, 3, 3>& parent_axes) {
+  constexpr AxisInParent kPermutation = permutationOf(kAxis);
   Eigen::Matrix<Scalar, 3, 3> axes;
-  if constexpr (kAxis == AxisInParent::Z) {
+  if constexpr (kPermutation == AxisInParent::Z) {
     axes = parent_axes;
-  } else if constexpr (kAxis == AxisInParent::X) {
+  } else if constexpr (kPermutation == AxisInParent::X) {
     for (int k = 0; k < 3; ++k) {
       axes(k, 0) = parent_axes(k, 1);
       axes(k, 1) = parent_axes(k, 2);
       axes(k, 2) = parent_axes(k, 0);
     }
-  } else if constexpr (kAxis == AxisInParent::Y) {
+  } else if constexpr (kPermutation == AxisInParent::Y) {
     for (int k = 0; k < 3; ++k) {
       axes(k, 0) = parent_axes(k, 2);
       axes(k, 1) = parent_axes(k, 0);
@@ -56,6 +57,17 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> permutedAxes(const DynamicsFrame
       axes(0, k) = column(0);
       axes(1, k) = column(1);
       axes(2, k) = column(2);
+    }
+  }
+  if constexpr (isTilted(kAxis)) {
+    // (A Rx(β)) columns: a_x, c a_y + s a_z, c a_z − s a_y.
+    const Scalar& tc = frame.tilt_cos;
+    const Scalar& ts = frame.tilt_sin;
+    for (int k = 0; k < 3; ++k) {
+      const Scalar y = axes(k, 1);
+      const Scalar z = axes(k, 2);
+      axes(k, 1) = tc * y + ts * z;
+      axes(k, 2) = tc * z - ts * y;
     }
   }
   return axes;

@@ -7,13 +7,17 @@
 /// joint axis lies along an axis of the parent's dynamics frame, the constant rotation parent_R_frame (at θ = 0) is a
 /// cyclic permutation without signs: a vector then moves into or out of the parent's frame with the four products of
 /// Rz(θ) alone. Where that needs z opposite to the joint axis, the frame turns by −θ (the sign is folded into
-/// multiplier and offset). Other axes are Oblique and keep the body frame. The root's dynamics frame is the root
+/// multiplier and offset). Where the axis lies in a coordinate plane of the parent's frame (⟂ its axis e_k, as for
+/// the NAO's 45° HipYawPitch joints and the torso's children), the frame's x axis is that e_k and parent_R_frame is
+/// the cyclic permutation taking x to e_k times a constant rotation Rx(β): a vector moves with Rz(θ), Rx(β) (four
+/// products each) and the permutation. Other axes are Oblique and keep the body frame. The root's dynamics frame is the root
 /// (sole) frame. SI units; mass properties about the frame origin, in the frame's axes.
 #pragma once
 
 #include "kickdyn/config.hpp"
 #include "kickdyn/spatial/symmetric_matrix3.hpp"
 
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -24,8 +28,24 @@ enum class AxisInParent : unsigned char {
   Z,        ///< along the parent's z: parent_R_frame = 1
   X,        ///< along the parent's x: parent_R_frame = [e_y e_z e_x] (frame x, y, z are the parent's y, z, x)
   Y,        ///< along the parent's y: parent_R_frame = [e_z e_x e_y]
-  Oblique,  ///< elsewhere: parent_R_frame is a general rotation
+  InYZPlane,  ///< ⟂ the parent's x: parent_R_frame = Rx(β) (frame x = parent x)
+  InZXPlane,  ///< ⟂ the parent's y: parent_R_frame = [e_y e_z e_x] Rx(β) (frame x = parent y)
+  InXYPlane,  ///< ⟂ the parent's z: parent_R_frame = [e_z e_x e_y] Rx(β) (frame x = parent z)
+  Oblique,    ///< elsewhere: parent_R_frame is a general rotation
 };
+
+/// The cyclic permutation part of parent_R_frame: Z (none), X or Y; Oblique stays Oblique.
+constexpr AxisInParent permutationOf(AxisInParent axis) {
+  return axis == AxisInParent::InYZPlane   ? AxisInParent::Z
+         : axis == AxisInParent::InZXPlane ? AxisInParent::X
+         : axis == AxisInParent::InXYPlane ? AxisInParent::Y
+                                           : axis;
+}
+
+/// parent_R_frame has the factor Rx(β) (an InYZPlane, InZXPlane or InXYPlane frame).
+constexpr bool isTilted(AxisInParent axis) {
+  return axis == AxisInParent::InYZPlane || axis == AxisInParent::InZXPlane || axis == AxisInParent::InXYPlane;
+}
 
 /// The constant data of one body (index ≥ 1) in its dynamics frame.
 template <typename Scalar>
@@ -35,7 +55,12 @@ struct DynamicsFrame {
 
   Eigen::Index parent = 0;                           ///< index of the parent body
   AxisInParent axis_in_parent = AxisInParent::Oblique;
-  Matrix3 parent_R_frame = Matrix3::Identity();      ///< at θ = 0; exactly the permutation unless Oblique
+  Matrix3 parent_R_frame = Matrix3::Identity();      ///< at θ = 0; exactly the permutation (times Rx(β)) unless Oblique
+  /// cos β, sin β, cos 2β, sin 2β of the tilt Rx(β) (InYZPlane, InZXPlane, InXYPlane frames; else β = 0).
+  Scalar tilt_cos = Scalar(1);
+  Scalar tilt_sin = Scalar(0);
+  Scalar tilt_cos2 = Scalar(1);
+  Scalar tilt_sin2 = Scalar(0);
   Vector3 parent_p_frame = Vector3::Zero();          ///< the frame origin in the parent's dynamics frame [m]
   bool at_parent_origin = true;                      ///< parent_p_frame is exactly zero
   Eigen::Index coordinate = 0;                       ///< index into q
@@ -57,6 +82,10 @@ struct DynamicsFrame {
     frame.parent = parent;
     frame.axis_in_parent = axis_in_parent;
     frame.parent_R_frame = parent_R_frame.template cast<NewScalar>();
+    frame.tilt_cos = static_cast<NewScalar>(tilt_cos);
+    frame.tilt_sin = static_cast<NewScalar>(tilt_sin);
+    frame.tilt_cos2 = static_cast<NewScalar>(tilt_cos2);
+    frame.tilt_sin2 = static_cast<NewScalar>(tilt_sin2);
     frame.parent_p_frame = parent_p_frame.template cast<NewScalar>();
     frame.at_parent_origin = at_parent_origin;
     frame.coordinate = coordinate;
@@ -76,7 +105,8 @@ namespace detail {
 /// The dynamics frames of `bodies` (Model's JointBody<double>, in order, index i − 1 for body i). Body frame b_i and
 /// dynamics frame d_i differ by the constant rotation b_R_d (the identity for the root): the joint axis in the
 /// parent's dynamics frame is a = (b_R_d)_λᵀ parent_R_joint e_z. If a = σ e_k (σ = ±1), d_i is the parent's frame
-/// permuted cyclically so that z → e_k, and its angle is σθ; otherwise d_i = b_i.
+/// permuted cyclically so that z → e_k, and its angle is σθ. If a_k = 0 for some k, d_i has the axes (e_k, a × e_k, a)
+/// in the parent's frame and the angle θ (d_i is b_i turned about the axis by a constant angle); otherwise d_i = b_i.
 template <typename JointBodyDouble>
 std::vector<DynamicsFrame<double>> buildDynamicsFrames(const std::vector<JointBodyDouble>& bodies) {
   using Matrix3 = Eigen::Matrix3d;
@@ -102,6 +132,26 @@ std::vector<DynamicsFrame<double>> buildDynamicsFrames(const std::vector<JointBo
           frame.parent_R_frame((k + 2) % 3, 1) = 1.0;
           frame.parent_R_frame(k, 2) = 1.0;
           sign = s;
+        }
+      }
+    }
+    if (frame.axis_in_parent == AxisInParent::Oblique) {
+      for (int k = 0; k < 3; ++k) {
+        if (std::abs(axis(k)) < 1e-14 && frame.axis_in_parent == AxisInParent::Oblique) {
+          Vector3 z = axis;
+          z(k) = 0.0;
+          z.normalize();
+          const Vector3 x = Vector3::Unit(k);
+          frame.parent_R_frame.col(0) = x;
+          frame.parent_R_frame.col(1) = z.cross(x);
+          frame.parent_R_frame.col(2) = z;
+          frame.axis_in_parent =
+              k == 0 ? AxisInParent::InYZPlane : (k == 1 ? AxisInParent::InZXPlane : AxisInParent::InXYPlane);
+          // parent_R_frame = Π Rx(β) with Π e_x = e_k: cos β, sin β are the entries of column y at e_{k+1}, e_{k+2}.
+          frame.tilt_cos = frame.parent_R_frame((k + 1) % 3, 1);
+          frame.tilt_sin = frame.parent_R_frame((k + 2) % 3, 1);
+          frame.tilt_cos2 = frame.tilt_cos * frame.tilt_cos - frame.tilt_sin * frame.tilt_sin;
+          frame.tilt_sin2 = 2.0 * frame.tilt_cos * frame.tilt_sin;
         }
       }
     }

@@ -63,6 +63,17 @@ struct SymmetricMatrix3 {
     return {mean + turned, mean - turned, zz, half_difference * s2 + xy * c2, c * xz - s * yz, s * xz + c * yz};
   }
 
+  /// Rx M Rxᵀ for Rx the rotation by β about x, given cos β, sin β and cos 2β, sin 2β (rotatedAboutZ with the axes
+  /// relabelled x → y → z → x).
+  EIGEN_ALWAYS_INLINE SymmetricMatrix3 rotatedAboutX(const Scalar& c, const Scalar& s, const Scalar& c2,
+                                                     const Scalar& s2) const {
+    const Scalar half(0.5);
+    const Scalar mean = half * (yy + zz);
+    const Scalar half_difference = half * (yy - zz);
+    const Scalar turned = half_difference * c2 - yz * s2;
+    return {xx, mean + turned, mean - turned, c * xy - s * xz, s * xy + c * xz, half_difference * s2 + yz * c2};
+  }
+
   /// R M Rᵀ for any rotation (or matrix) R, written out (Eigen's 3×3 products stay calls in the flattened passes).
   SymmetricMatrix3 rotated(const Matrix3& r) const {
     Matrix3 rm;
