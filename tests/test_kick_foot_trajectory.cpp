@@ -1,14 +1,20 @@
 // The kick-foot trajectory against independent truth: the construction's geometric relations, dense sampling
 // of the reach (with golden-section refinement, no use of the library's exact maximum), the speed search's
 // optimality, left/right mirror symmetry, float against double, and every refused input.
+#include "kickdyn/kick/foot_clearance.hpp"
 #include "kickdyn/kick/kick_foot_trajectory.hpp"
+#include "kickdyn/robots/nao_feet.hpp"
 #include "kickdyn/robots/nao_kick_geometry.hpp"
 
 #include <catch2/catch.hpp>
 
 #include "support/approx.hpp"
 
+#include <array>
+#include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 using kickdyn::KickFoot;
 using kickdyn::KickFootTrajectory;
@@ -143,7 +149,7 @@ TEMPLATE_TEST_CASE("speed search: reachable after reduction, and v' is the large
     REQUIRE(trajectory.build(geometry, request<Scalar>(x, y, degrees, 0.9, speed)) == Status::Ok);
     const double reach2 = std::pow(static_cast<double>(geometry.max_reach), 2);
     const double v = static_cast<double>(trajectory.speed());
-    CHECK(v <= speed);
+    CHECK(static_cast<double>(trajectory.contactSpeed()) <= speed * (1 + 1e-4));
     // Dense check of the delivered curve.
     const double max_now = sampledMaxSquaredDistance(trajectory.spline(), trajectory.kickHip());
     CHECK(max_now <= reach2 * (1 + (single ? 1e-5 : 1e-12)));
@@ -154,13 +160,13 @@ TEMPLATE_TEST_CASE("speed search: reachable after reduction, and v' is the large
     CHECK(rebuilt.controlPoints() == trajectory.spline().controlPoints());
     if (trajectory.speedReduced()) {
       ++reduced;
-      CHECK(v < speed);
+      CHECK(static_cast<double>(trajectory.contactSpeed()) < speed);
       CHECK(sampledMaxSquaredDistance(trajectory.requestedSpeedSpline(), trajectory.kickHip()) > reach2);
       // A little faster is already out of reach.
       const auto faster = curveAt(trajectory, geometry, static_cast<Scalar>(v * (1 + epsilon)));
       CHECK(sampledMaxSquaredDistance(faster, trajectory.kickHip()) > reach2);
     } else {
-      CHECK(v == speed);
+      CHECK(static_cast<double>(trajectory.contactSpeed()) == Approx(speed).epsilon(1e-4));
     }
   }
   CHECK(reduced == 3);
@@ -282,4 +288,122 @@ TEMPLATE_TEST_CASE("every bad request gets its named status, never a NaN curve",
   tight.reach_margin = Scalar(0);
   tight.max_reach = farthest_reference * (Scalar(1) + kickdyn::test::epsilons<Scalar>(4));
   CHECK(trajectory.build(tight, request<Scalar>(0.15, -0.1, 0, 0.9, 1.0)) == Status::NoFeasibleSpeed);
+}
+
+namespace {
+
+// Brute force, independent of foot_clearance.hpp: both outlines sampled densely along their edges; the smallest
+// distance between the two point sets, and whether a sample of one lies inside the other (winding number).
+template <std::size_t N, std::size_t M>
+double sampledOutlineDistance(const std::array<Eigen::Vector2d, N>& a, const Eigen::Vector2d& offset,
+                              const std::array<Eigen::Vector2d, M>& b, bool& overlap) {
+  auto sample = [](auto outline, const Eigen::Vector2d& shift) {
+    std::vector<Eigen::Vector2d> points;
+    for (std::size_t i = 0; i < outline.size(); ++i) {
+      const Eigen::Vector2d p = outline[i] + shift;
+      const Eigen::Vector2d q = outline[(i + 1) % outline.size()] + shift;
+      const int steps = static_cast<int>(std::ceil((q - p).norm() / 0.0005));  // samples at most 0.5 mm apart
+      for (int k = 0; k < steps; ++k) points.push_back(p + (q - p) * (k / static_cast<double>(steps)));
+    }
+    return points;
+  };
+  auto winding = [](const Eigen::Vector2d& p, auto outline, const Eigen::Vector2d& shift) {
+    double angle = 0;
+    for (std::size_t i = 0; i < outline.size(); ++i) {
+      const Eigen::Vector2d u = outline[i] + shift - p;
+      const Eigen::Vector2d v = outline[(i + 1) % outline.size()] + shift - p;
+      angle += std::atan2(u.x() * v.y() - u.y() * v.x(), u.dot(v));
+    }
+    return std::abs(angle) > 3.14159;
+  };
+  const auto pa = sample(a, offset);
+  const auto pb = sample(b, Eigen::Vector2d::Zero());
+  overlap = false;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& p : pa) {
+    overlap = overlap || winding(p, b, Eigen::Vector2d::Zero());
+    for (const auto& q : pb) best = std::min(best, (p - q).norm());
+  }
+  for (const auto& q : pb) overlap = overlap || winding(q, a, offset);
+  return best;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("sole outline distance equals a brute-force sampling of both outlines", "[kick]", float, double) {
+  using Vector2 = Eigen::Matrix<TestType, 2, 1>;
+  const auto kick = kickdyn::nao::soleOutline<TestType>(kickdyn::nao::Side::Right);
+  const auto support = kickdyn::nao::soleOutline<TestType>(kickdyn::nao::Side::Left);
+  const auto kick_d = kickdyn::nao::soleOutline<double>(kickdyn::nao::Side::Right);
+  const auto support_d = kickdyn::nao::soleOutline<double>(kickdyn::nao::Side::Left);
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> x(-0.17, 0.17), y(-0.12, -0.04);  // around the side-by-side contact
+  int apart = 0, overlapping = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Eigen::Vector2d offset(x(random), y(random));
+    CAPTURE(offset.transpose());
+    bool overlap = false;
+    const double sampled = sampledOutlineDistance(kick_d, offset, support_d, overlap);
+    const double computed =
+        static_cast<double>(kickdyn::signedPolygonDistance(kick, Vector2(offset.cast<TestType>()), support));
+    if (overlap) {
+      ++overlapping;
+      CHECK(computed <= 0.0);
+    } else {
+      ++apart;
+      // Each true boundary point has a sample within 0.25 mm: sampled − 0.5 mm ≤ true distance ≤ sampled.
+      CHECK(computed <= sampled + 1e-6);
+      CHECK(computed >= sampled - 0.0005 - 1e-6);
+    }
+  }
+  CHECK(apart > 10);
+  CHECK(overlapping > 10);
+  // Side by side at the documented widths: inner edges 38.8 mm from each origin, so 5 mm apart at y = −82.5 mm.
+  CHECK(static_cast<double>(kickdyn::signedPolygonDistance(kick, Vector2(TestType(0), TestType(-0.0825)), support)) ==
+        Approx(0.0825 - 0.03877 - 0.03877).margin(1e-6));
+  // Overlapping by 3.04 mm in y: minus the depth of the deepest vertex, whose neighbouring edges slope by 0.09-0.11
+  // (cos ≈ 0.994), i.e. about 3.02 mm.
+  CHECK(static_cast<double>(kickdyn::signedPolygonDistance(kick, Vector2(TestType(0), TestType(-0.0745)), support)) ==
+        Approx(-(0.03877 + 0.03877 - 0.0745)).margin(4e-5));
+}
+
+TEMPLATE_TEST_CASE("the curve passes the ball at the requested speed (central difference)", "[kick]", float, double) {
+  using Scalar = TestType;
+  const auto geometry = kickdyn::nao::kickGeometry<Scalar>();
+  const bool single = std::is_same<Scalar, float>::value;
+  for (const auto& [x, y, degrees, speed] :
+       {std::tuple{0.15, -0.09, 0.0, 1.0}, std::tuple{0.15, -0.1, 25.0, 1.0}, std::tuple{0.15, -0.1, -10.0, 1.3},
+        std::tuple{0.15, -0.08, 30.0, 1.0}, std::tuple{0.15, -0.1, 0.0, 3.0}}) {
+    CAPTURE(x, y, degrees, speed);
+    KickFootTrajectory<Scalar> trajectory;
+    REQUIRE(trajectory.build(geometry, request<Scalar>(x, y, degrees, 0.9, speed)) == Status::Ok);
+    // Where the origin crosses the ball reference point's normal line: the first sign change of (B − b)·d in 1 ms
+    // steps, then bisection, from positions only.
+    const Eigen::Vector2d b = trajectory.ballReference().template cast<double>();
+    const Eigen::Vector2d d = trajectory.direction().template cast<double>();
+    auto position = [&](double t) {
+      return trajectory.spline().position(static_cast<Scalar>(t)).template cast<double>().eval();
+    };
+    auto side = [&](double t) { return (position(t).template head<2>() - b).dot(d); };
+    double low = 0, high = 0;
+    for (double t = 0.001; t <= 0.9; t += 0.001) {
+      if (side(t) >= 0) {
+        low = t - 0.001;
+        high = t;
+        break;
+      }
+    }
+    REQUIRE(high > 0);
+    for (int i = 0; i < 40; ++i) (side(0.5 * (low + high)) < 0 ? low : high) = 0.5 * (low + high);
+    const double t_c = 0.5 * (low + high);
+    const double h = single ? 1e-3 : 1e-5;
+    const double speed_at_contact = ((position(t_c + h) - position(t_c - h)) / (2 * h)).norm();
+    CHECK(static_cast<double>(trajectory.contactTime()) == Approx(t_c).margin(single ? 1e-4 : 1e-8));
+    CHECK(static_cast<double>(trajectory.contactSpeed()) == Approx(speed_at_contact).epsilon(single ? 2e-3 : 1e-6));
+    if (!trajectory.speedReduced()) {
+      CHECK(speed_at_contact == Approx(speed).epsilon(single ? 3e-3 : 1e-4));
+    } else {
+      CHECK(speed_at_contact < speed);
+    }
+  }
 }

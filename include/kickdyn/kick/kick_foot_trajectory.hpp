@@ -33,7 +33,8 @@ class KickFootTrajectory {
   using Knots = Eigen::Matrix<Scalar, 6, 1>;
 
   /// Builds the trajectory for `request` with `geometry` (the right-foot description, mirrored for a left kick).
-  /// On success status() is Ok and speed() ≤ request.speed is the largest speed found feasible.
+  /// On success status() is Ok; the curve passes the ball at contactSpeed() = request.speed (to 1e-4 relative) when
+  /// that is reachable, else at the largest contact speed found feasible; speed() is the timing speed giving it.
   Status build(const KickGeometry<Scalar>& geometry, const KickRequest<Scalar>& request) noexcept;
 
   Status status() const noexcept { return status_; }
@@ -47,7 +48,14 @@ class KickFootTrajectory {
 
   const Spline& spline() const noexcept { return spline_; }
   Scalar requestedSpeed() const noexcept { return requested_speed_; }
+  /// The timing speed v′ of the built curve: its ball segment r2 → r3 is timed Δ2 = (λ1 + λ2)/v′ (Sect. 2).
   Scalar speed() const noexcept { return speed_; }
+  /// |B′(t_c)|: the curve's own speed where the kick-foot origin crosses the ball reference point's normal line
+  /// ((B(t_c) − b)·d = 0, between r2 and r3). The spline is not straight at constant speed between r2 and r3, so
+  /// this differs from the timing speed by several per cent; build() chooses the timing speed to make it v.
+  Scalar contactSpeed() const noexcept { return contact_speed_; }
+  /// t_c [s].
+  Scalar contactTime() const noexcept { return contact_time_; }
   Scalar duration() const noexcept { return duration_; }
   KickFoot kickFoot() const noexcept { return kick_foot_; }
   const Vector2& ball() const noexcept { return ball_; }
@@ -65,7 +73,7 @@ class KickFootTrajectory {
   const Knots& knots() const noexcept { return spline_.times(); }
   /// Farthest point of the built curve from the kick hip.
   const FarthestPoint<Scalar>& farthestPoint() const noexcept { return farthest_; }
-  /// True when the requested speed was infeasible and speed() < requestedSpeed().
+  /// True when the requested contact speed was out of reach and the curve was slowed (contactSpeed() < requested).
   bool speedReduced() const noexcept { return speed_reduced_; }
   /// The curve at the requested speed (unreachable in parts when speedReduced()); equals spline() otherwise.
   const Spline& requestedSpeedSpline() const noexcept { return requested_spline_; }
@@ -95,6 +103,52 @@ class KickFootTrajectory {
 
   Status searchSpeed(Scalar requested) noexcept;
 
+  /// t_c with (B(t_c) − b)·d = 0 on the ball segment [t2, t3] (bisection; (B − b)·d is −λ1 at t2 and λ2 at t3) and
+  /// |B′(t_c)|.
+  static void contactOf(const Spline& spline, const Vector2& b, const Vector2& d, Scalar& time,
+                        Scalar& speed) noexcept {
+    Scalar low = spline.times()(2);
+    Scalar high = spline.times()(3);
+    Vector3 position, velocity, acceleration;
+    for (int i = 0; i < 60 && high - low > Scalar(0); ++i) {
+      const Scalar middle = Scalar(0.5) * (low + high);
+      if (!(middle > low && middle < high)) {
+        break;
+      }
+      spline.evaluate(middle, position, velocity, acceleration);
+      ((position.template head<2>() - b).dot(d) < Scalar(0) ? low : high) = middle;
+    }
+    time = Scalar(0.5) * (low + high);
+    spline.evaluate(time, position, velocity, acceleration);
+    speed = velocity.norm();
+  }
+
+  /// The timing speed whose curve passes the ball at `contact` (fixed point v ← v·contact/|B′(t_c)|, the contact
+  /// speed being nearly proportional to the timing speed); `contact` itself if no curve can be built on the way.
+  Scalar timingSpeedFor(Scalar contact, const Vector2& b, const Vector2& d) const noexcept {
+    using std::abs;
+    Scalar v = contact;
+    Spline spline;
+    FarthestPoint<Scalar> farthest;
+    Scalar excess(0);
+    for (int i = 0; i < 12; ++i) {
+      if (curveAtSpeed(v, spline, farthest, excess) != Status::Ok) {
+        return i == 0 ? contact : v;
+      }
+      Scalar time(0), speed(0);
+      contactOf(spline, b, d, time, speed);
+      if (!(speed > Scalar(0))) {
+        return v;
+      }
+      const Scalar next = v * contact / speed;
+      if (abs(next - v) <= Scalar(1e-6) * v) {
+        return next;
+      }
+      v = next;
+    }
+    return v;
+  }
+
   Status status_ = Status::InvalidInput;
   const char* message_ = "not built";
   Spline spline_;
@@ -103,6 +157,8 @@ class KickFootTrajectory {
   CentripetalTimingParameters<Scalar> timing_;
   Scalar requested_speed_ = Scalar(0);
   Scalar speed_ = Scalar(0);
+  Scalar contact_speed_ = Scalar(0);
+  Scalar contact_time_ = Scalar(0);
   Scalar duration_ = Scalar(0);
   KickFoot kick_foot_ = KickFoot::Right;
   Vector2 ball_ = Vector2::Zero();
@@ -152,7 +208,7 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
 
   // s1, s2: the kick line b + λd meets the circle of radius r around the support hip (Wenk & Röfer 2014, Fig. 1b).
   const Vector2 hip_xy = geometry.support_hip.template head<2>();
-  const Vector2 w = b - hip_xy;
+  const Vector2 w = b - (hip_xy + geometry.strike_centre_shift);
   const Scalar half_b = w.dot(d);
   const Scalar discriminant = half_b * half_b - (w.squaredNorm() - geometry.strike_radius * geometry.strike_radius);
   if (!(discriminant > Scalar(0))) {
@@ -241,7 +297,16 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
   timing_ = geometry.timing();
   duration_ = request.duration;
   requested_speed_ = request.speed;
-  const Status speed_status = searchSpeed(request.speed);
+  // The timing speed that makes the curve pass the ball at the requested speed; if a longer Δ2 leaves no time, the
+  // requested speed as timing speed (the curve then passes the ball a little faster or slower, contactSpeed()).
+  Scalar timing_speed = timingSpeedFor(request.speed, b, d);
+  if (!(timing_speed > Scalar(0)) || !isFinite(timing_speed)) {
+    timing_speed = request.speed;
+  }
+  Status speed_status = searchSpeed(timing_speed);
+  if (speed_status == Status::DurationTooShort && timing_speed != request.speed) {
+    speed_status = searchSpeed(request.speed);
+  }
   if (speed_status != Status::Ok) {
     reference_points_ = previous_points;
     kick_hip_ = previous_hip;
@@ -258,6 +323,7 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
   contact_point_ = contact_point;
   ball_reference_ = b;
   foot_contour_ = geometry.foot_contour;
+  contactOf(spline_, b, d, contact_time_, contact_speed_);
   status_ = Status::Ok;
   message_ = "ok";
   return Status::Ok;

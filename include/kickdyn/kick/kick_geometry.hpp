@@ -29,6 +29,9 @@ struct KickGeometry {
   /// stay reachable (the circle of radius r alone cannot guarantee it when the hips are apart) [m].
   Scalar reach_margin = Scalar(0);
   Scalar strike_radius = Scalar(0);       ///< r: radius of the strike/swing circle around the support hip [m]
+  /// The strike circle's centre relative to the support hip's x, y (zero in Fig. 1b; KickEngine moves it along the
+  /// kick direction for a shorter wind-up). The support-leg margin stays measured from the support hip [m].
+  Vector2 strike_centre_shift = Vector2::Zero();
   Scalar strike_plane_height = Scalar(0); ///< z of r1 … r4 (the plane of s1, s2 and the ball segment) [m]
   /// The swing point s2 (and the strike-out point s1) are pulled back along the kick line until the kick-foot
   /// origin is at least this far from the support hip laterally (towards the kick-foot side) [m].
@@ -42,6 +45,10 @@ struct KickGeometry {
   Scalar return_cap_fraction = Scalar(1) / Scalar(3);
   /// Shortest allowed distance between consecutive reference points on the kick line (keeps knots apart) [m].
   Scalar min_segment_length = Scalar(0.005);
+  /// The kick sole's outline must keep this distance from the support sole's outline (foot_clearance.hpp) ...
+  Scalar foot_clearance = Scalar(0);
+  /// ... wherever the kick-foot origin is lower than this (higher up it passes above the support foot) [m].
+  Scalar foot_clearance_height = Scalar(0);
 
   /// +1 when the support leg is on the +y side of the kick foot (right foot kicking), −1 for the left foot.
   static Scalar inwardSign(KickFoot foot) noexcept { return foot == KickFoot::Right ? Scalar(1) : Scalar(-1); }
@@ -52,6 +59,7 @@ struct KickGeometry {
     const Vector3 flip3(Scalar(1), Scalar(-1), Scalar(1));
     result.support_hip = support_hip.cwiseProduct(flip3);
     result.kick_hip = kick_hip.cwiseProduct(flip3);
+    result.strike_centre_shift.y() = -strike_centre_shift.y();
     result.start = start.cwiseProduct(flip3);
     result.end = end.cwiseProduct(flip3);
     result.foot_contour = foot_contour.scaled(Vector2(Scalar(1), Scalar(-1)));
@@ -71,12 +79,14 @@ struct KickGeometry {
   /// The numbers build() relies on are finite and positive where they must be (validate() says which is not).
   bool plausible() const noexcept {
     return support_hip.allFinite() && kick_hip.allFinite() && start.allFinite() && end.allFinite() &&
+           strike_centre_shift.allFinite() &&
            foot_contour.controlPoints().allFinite() && max_reach > Scalar(0) && isFinite(max_reach) &&
            strike_radius > Scalar(0) && isFinite(strike_radius) && isFinite(strike_plane_height) &&
            reach_margin >= Scalar(0) && reach_margin < max_reach && support_leg_margin >= Scalar(0) &&
            isFinite(support_leg_margin) && lambda1 >= Scalar(0) && lambda2 >= Scalar(0) &&
            lambda1 + lambda2 > Scalar(0) && isFinite(lambda1 + lambda2) && return_cap_fraction > Scalar(0) &&
-           min_segment_length > Scalar(0) && isFinite(min_segment_length);
+           min_segment_length > Scalar(0) && isFinite(min_segment_length) && foot_clearance >= Scalar(0) &&
+           isFinite(foot_clearance) && isFinite(foot_clearance_height);
   }
 
   /// Configuration check; throws std::invalid_argument naming the first bad value.
@@ -87,8 +97,8 @@ struct KickGeometry {
       }
     };
     require(support_hip.allFinite() && kick_hip.allFinite() && start.allFinite() && end.allFinite() &&
-                foot_contour.controlPoints().allFinite(),
-            "support_hip, kick_hip, start, end and foot_contour must be finite");
+                foot_contour.controlPoints().allFinite() && strike_centre_shift.allFinite(),
+            "support_hip, kick_hip, start, end, strike_centre_shift and foot_contour must be finite");
     require(max_reach > Scalar(0) && isFinite(max_reach), "max_reach must be positive and finite");
     require(reach_margin >= Scalar(0) && reach_margin < max_reach, "reach_margin must be in [0, max_reach)");
     require(strike_radius > Scalar(0) && isFinite(strike_radius), "strike_radius must be positive and finite");
@@ -99,6 +109,8 @@ struct KickGeometry {
             "lambda1, lambda2 must be >= 0 with a positive sum");
     require(return_cap_fraction > Scalar(0), "return_cap_fraction must be positive (+inf: no cap)");
     require(min_segment_length > Scalar(0) && isFinite(min_segment_length), "min_segment_length must be positive");
+    require(foot_clearance >= Scalar(0) && isFinite(foot_clearance), "foot_clearance must be >= 0 and finite");
+    require(isFinite(foot_clearance_height), "foot_clearance_height must be finite");
     require((start - kick_hip).norm() <= max_reach, "start is beyond max_reach of kick_hip");
     require((end - kick_hip).norm() <= max_reach, "end is beyond max_reach of kick_hip");
   }
@@ -111,6 +123,7 @@ struct KickGeometry {
     result.max_reach = static_cast<NewScalar>(max_reach);
     result.reach_margin = static_cast<NewScalar>(reach_margin);
     result.strike_radius = static_cast<NewScalar>(strike_radius);
+    result.strike_centre_shift = strike_centre_shift.template cast<NewScalar>();
     result.strike_plane_height = static_cast<NewScalar>(strike_plane_height);
     result.support_leg_margin = static_cast<NewScalar>(support_leg_margin);
     result.lambda1 = static_cast<NewScalar>(lambda1);
@@ -120,6 +133,8 @@ struct KickGeometry {
     result.foot_contour = foot_contour.template cast<NewScalar>();
     result.return_cap_fraction = static_cast<NewScalar>(return_cap_fraction);
     result.min_segment_length = static_cast<NewScalar>(min_segment_length);
+    result.foot_clearance = static_cast<NewScalar>(foot_clearance);
+    result.foot_clearance_height = static_cast<NewScalar>(foot_clearance_height);
     return result;
   }
 };

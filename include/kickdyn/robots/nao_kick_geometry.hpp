@@ -69,6 +69,10 @@ KickGeometry<Scalar> kickGeometry() {
   geometry.end = geometry.start;
   geometry.foot_contour = rightFootFrontContour<Scalar>();
   geometry.return_cap_fraction = Scalar(1) / Scalar(3);
+  // [D] The kick sole's outline keeps 5 mm from the support sole's while the kick-foot origin is below the ankle
+  // height (FootHeight): the foot bodies are below their ankles, so a lower kick foot can hit the support foot.
+  geometry.foot_clearance = Scalar(0.005);
+  geometry.foot_clearance_height = static_cast<Scalar>(kFootHeight);
   return geometry;
 }
 
