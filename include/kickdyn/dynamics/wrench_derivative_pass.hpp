@@ -5,8 +5,9 @@
 ///
 /// Why dynamics frames (model/dynamics_frame.hpp): there the joint's motion subspace is S = (e_z; 0), so the
 /// derivative columns (D1)–(D3) of the kickdyn ZMP-derivative note need no spatial cross product with S and read
-/// only a few components of the sums; and a sum moves into the parent's frame with Rz(θ), a permutation and, for the
-/// 13 of the NAO's 24 joints not at their parent's origin, a shift. Only the three columns of each joint are turned
+/// only a few components of the sums; and a sum moves into the parent's frame with Rz(θ), a permutation (for the 5
+/// tilted NAO frames also a constant Rx(β)) and, for the 13 of the NAO's 24 joints not at their parent's origin, a
+/// shift. Only the three columns of each joint are turned
 /// into the sole frame, with the frame's pose.
 ///
 /// Frames and signs: per body, everything about its dynamics-frame origin in its axes; the root's frame is the sole
