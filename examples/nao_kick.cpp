@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
   CLI::App app{"nao_kick: one NAO kick by the kickdyn engine on the built-in plant"};
   std::string balancer = "preview";
   std::string foot = "right";
-  std::string ball = "0.15,-0.07";
+  std::string ball = "0.15,-0.09";
   double direction = 0.0;
   double duration = 0.9;
   double speed = 1.0;

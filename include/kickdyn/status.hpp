@@ -24,6 +24,7 @@ enum class Status {
   DirectionIntoSupportLeg,  ///< the kick would drive the foot through the support leg
   NoFeasibleSpeed,       ///< no foot speed keeps the whole curve within reach
   NoContactPoint,        ///< no point of the foot contour has its tangent orthogonal to the direction
+  FeetCollide,           ///< the kick foot's sole would pass through (or too close to) the support foot's
   // dynamics
   NoGroundContact,       ///< vertical ground force not clearly positive: the ZMP does not exist
   // control
@@ -54,6 +55,7 @@ constexpr std::string_view statusName(Status status) noexcept {
     case Status::DirectionIntoSupportLeg: return "direction_into_support_leg";
     case Status::NoFeasibleSpeed: return "no_feasible_speed";
     case Status::NoContactPoint: return "no_contact_point";
+    case Status::FeetCollide: return "feet_collide";
     case Status::NoGroundContact: return "no_ground_contact";
     case Status::NotStabilizable: return "not_stabilizable";
     case Status::NotDetectable: return "not_detectable";
