@@ -15,6 +15,7 @@ option(KICKDYN_BUILD_TESTS "Build the tests" ${KICKDYN_IS_TOP_LEVEL})
 option(KICKDYN_BUILD_EXAMPLES "Build the example programs" ${KICKDYN_IS_TOP_LEVEL})
 option(KICKDYN_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" ${KICKDYN_IS_TOP_LEVEL})
 option(KICKDYN_WITH_URDF "Build the optional URDF importer component kickdyn::urdf (needs urdfdom)" ON)
+option(KICKDYN_WITH_SIM "Build the optional MuJoCo simulation component kickdyn::sim (needs libmujoco-dev)" ON)
 option(KICKDYN_WERROR "Treat warnings as errors in kickdyn's own targets" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -84,3 +84,27 @@ kickdyn_add_cli_test(cli_nao_kick_bad_ball "--ball must be X,Y.*exit=2"
 # A ball the kick leg cannot reach is refused with a status and exit 2.
 kickdyn_add_cli_test(cli_nao_kick_out_of_reach "\"status\":\"(ball_out_of_reach|unreachable|direction_into_support_leg)\".*exit=2"
   sh -c "$<TARGET_FILE:nao_kick> --ball 0.4,-0.1 2>/dev/null || echo exit=$?")
+# --- nao_kick_sim (simulation issue): the closed loop in MuJoCo ---
+if(KICKDYN_HAS_SIM)
+  kickdyn_add_example(nao_kick_sim nao_kick_sim.cpp LIBS kickdyn::sim)
+  # --png renders through EGL (Mesa's software renderer needs no display); without EGL the option only says so.
+  find_package(OpenGL QUIET COMPONENTS EGL)
+  if(OpenGL_EGL_FOUND)
+    target_link_libraries(nao_kick_sim PRIVATE OpenGL::EGL)
+    target_compile_definitions(nao_kick_sim PRIVATE KICKDYN_NAO_KICK_SIM_RENDER)
+  endif()
+  set(nao_kick_sim_json "^{\"status\":\"[a-z_]+\",\"fell\":(true|false),\"max_tilt_deg\":[0-9.e+-]+,\"min_cop_margin_m\":[0-9.e+-]+,\"zmp_vs_cop_rms_m\":[0-9.e+-]+,\"ball_distance_m\":[0-9.e+-]+,\"ball_direction_deg\":[0-9.e+-]+,\"ball_speed_mps\":[0-9.e+-]+,")
+  kickdyn_add_cli_test(cli_nao_kick_sim_default "${nao_kick_sim_json}.*csv-ok"
+    sh -c "$<TARGET_FILE:nao_kick_sim> --out nao_kick_sim_default && test -s nao_kick_sim_default/nao_kick_sim.csv && echo csv-ok")
+  kickdyn_add_cli_test(cli_nao_kick_sim_bad_option "exit=2"
+    sh -c "$<TARGET_FILE:nao_kick_sim> --balancer pid 2>&1 || echo exit=$?")
+  kickdyn_add_cli_test(cli_nao_kick_sim_bad_friction "\"status\":\"invalid_input\".*exit=2"
+    sh -c "$<TARGET_FILE:nao_kick_sim> --friction 0 2>/dev/null || echo exit=$?")
+  set_tests_properties(cli_nao_kick_sim_default cli_nao_kick_sim_bad_option cli_nao_kick_sim_bad_friction
+    PROPERTIES LABELS "cli;sim")
+  if(OpenGL_EGL_FOUND)
+    kickdyn_add_cli_test(cli_nao_kick_sim_png "png-ok"
+      sh -c "$<TARGET_FILE:nao_kick_sim> --png --out nao_kick_sim_png > /dev/null && head -c 8 nao_kick_sim_png/ball_contact.png | od -c | grep -q 'P   N   G' && echo png-ok")
+    set_tests_properties(cli_nao_kick_sim_png PROPERTIES LABELS "cli;sim")
+  endif()
+endif()

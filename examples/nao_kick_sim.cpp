@@ -1,0 +1,181 @@
+// nao_kick_sim: one NAO kick in MuJoCo, closed loop (kickdyn/sim/kick_simulation.hpp): the kick engine reads the
+// simulated joint angles and gyro every motion cycle, its commands reach torque-limited position servos after the
+// robot's command delay, the simulator steps at 1 ms, the ball is the SPL ball (100 mm, 44 g).
+//
+//   nao_kick_sim [--balancer lqr|preview] [--foot left|right] [--ball X,Y] [--direction DEG] [--speed MPS]
+//                [--out DIR] [--png]
+//                [--duration S] [--robot nao-v5|nao-v6] [--friction MU] [--mass-scale K] [--torque-scale K]
+//                [--delay CYCLES] [--gain KP]
+//
+// Writes DIR/nao_kick_sim.csv (per motion cycle: phase, torso tilt, COP, the engine's estimated and demanded ZMP,
+// kick foot, ball) and, when gnuplot is installed, DIR/zmp_vs_cop.png and DIR/ball_path.png; with --png also
+// DIR/ball_contact.png, MuJoCo's rendering of the moment the ball starts to roll (or of the run's end if it never
+// does; stderr says so) (offscreen through EGL; a build
+// without EGL, or a machine without a usable EGL device, says so on stderr and goes on). Ends with
+// one JSON line on stdout: status, fell, max_tilt_deg, min_cop_margin_m, zmp_vs_cop_rms_m, ball_distance_m,
+// ball_direction_deg, ball_speed_mps (then the extras: fall_reason, fall_time_s, balancer, foot, cycles). Exit 0
+// when the kick ran (also if the robot fell: the JSON says so), 2 for a refused option or request. SI units; the
+// world is the support sole's start frame; the ball and direction are given for the right foot and mirrored (y,
+// angle) for the left, as nao_kick does.
+#include "kickdyn/sim/kick_simulation.hpp"
+#include "cli_util.hpp"
+#ifdef KICKDYN_NAO_KICK_SIM_RENDER
+#include "sim_frame_render.hpp"
+#endif
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+namespace {
+
+using Json = nlohmann::ordered_json;  // the fields in the documented order
+
+int refuse(const std::string& status, const std::string& message) {
+  std::cerr << "nao_kick_sim: " << message << '\n';
+  return kickdyn_examples::printRefusal(status, message);
+}
+
+bool writeCsv(const std::string& path, const kickdyn::sim::KickSimulationResult& result) {
+  std::ofstream csv(path);
+  if (!csv) {
+    return false;
+  }
+  csv.precision(9);
+  csv << "t,phase,tilt_deg,cop_valid,cop_x,cop_y,cop_margin,zmp_est_x,zmp_est_y,zmp_d_x,zmp_d_y,foot_x,foot_y,"
+         "foot_z,ball_x,ball_y,floor_force\n";
+  for (const auto& s : result.samples) {
+    csv << s.time << ',' << kickdyn::kickPhaseName(s.phase) << ',' << s.tilt_deg << ',' << int(s.cop_valid) << ','
+        << s.cop.x() << ',' << s.cop.y() << ',' << s.cop_margin << ',' << s.estimated_zmp.x() << ','
+        << s.estimated_zmp.y() << ',' << s.demanded_zmp.x() << ',' << s.demanded_zmp.y() << ',' << s.kick_foot.x()
+        << ',' << s.kick_foot.y() << ',' << s.kick_foot.z() << ',' << s.ball.x() << ',' << s.ball.y() << ','
+        << s.floor_force << '\n';
+  }
+  return static_cast<bool>(csv);
+}
+
+void plot(const std::string& dir) {
+  const std::string script = dir + "/plots_sim.gp";
+  const std::string csv = dir + "/nao_kick_sim.csv";
+  std::ofstream gp(script);
+  gp << "set datafile separator ','\nset terminal pngcairo size 900,600\n"
+     << "set output '" << dir << "/zmp_vs_cop.png'\nset multiplot layout 2,1 title 'ZMP (engine) vs COP (MuJoCo)'\n"
+     << "set xlabel 't [s]'\nset ylabel 'x [m]'\n"
+     << "plot '" << csv << "' every ::1 using 1:10 with lines title 'demanded', '' every ::1 using 1:8 with lines "
+     << "title 'estimated ZMP', '' every ::1 using 1:($4>0?$5:1/0) with lines title 'COP'\nset ylabel 'y [m]'\n"
+     << "plot '" << csv << "' every ::1 using 1:11 with lines title 'demanded', '' every ::1 using 1:9 with lines "
+     << "title 'estimated ZMP', '' every ::1 using 1:($4>0?$6:1/0) with lines title 'COP'\nunset multiplot\n"
+     << "set output '" << dir << "/ball_path.png'\nset size ratio -1\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
+     << "plot '" << csv << "' every ::1 using 15:16 with lines title 'ball', '' every ::1 using 12:13 with lines "
+     << "title 'kick foot'\n";
+  gp.close();
+  const std::string command = "gnuplot '" + script + "' > /dev/null 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    std::cerr << "nao_kick_sim: gnuplot failed, no plots written\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"nao_kick_sim: one NAO kick by the kickdyn engine in MuJoCo, closed loop"};
+  std::string balancer = "preview";
+  std::string foot = "right";
+  std::string ball = "0.15,-0.09";
+  double direction = 0.0;
+  double speed = 1.0;
+  double duration = 0.9;
+  std::string robot = "nao-v5";
+  std::string out = "out/nao_kick_sim";
+  bool png = false;
+  kickdyn::sim::KickSimulationConfig config;
+  app.add_option("--balancer", balancer, "lqr or preview")->check(CLI::IsMember({"lqr", "preview"}));
+  app.add_option("--foot", foot, "kick foot: left or right")->check(CLI::IsMember({"left", "right"}));
+  app.add_option("--ball", ball, "ball position X,Y [m] in the support sole (right foot; y mirrored for the left)");
+  app.add_option("--direction", direction, "kick direction [deg] from x towards y (mirrored for the left foot)");
+  app.add_option("--speed", speed, "foot speed v at the ball [m/s]");
+  app.add_option("--out", out, "output directory");
+  app.add_flag("--png", png, "render a frame at ball contact (needs a MuJoCo renderer)");
+  app.add_option("--duration", duration, "kick-foot motion time T [s]");
+  app.add_option("--robot", robot, "nao-v5 or nao-v6")->check(CLI::IsMember({"nao-v5", "nao-v6"}));
+  app.add_option("--friction", config.scene.friction, "floor and sole friction coefficient");
+  app.add_option("--mass-scale", config.scene.mass_scale, "factor on every link's mass and inertia");
+  app.add_option("--torque-scale", config.scene.torque_scale, "factor on every servo's torque limit");
+  app.add_option("--delay", config.command_delay_cycles, "command delay [motion cycles]");
+  app.add_option("--gain", config.scene.position_gain, "servo stiffness [N m/rad]");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  double bx = 0.0;
+  double by = 0.0;
+  if (!kickdyn_examples::parsePair(ball, bx, by)) {
+    return refuse("invalid_input", "--ball must be X,Y, got '" + ball + "'");
+  }
+  config.engine.version = robot == "nao-v6" ? kickdyn::nao::Version::V6 : kickdyn::nao::Version::V5;
+  config.engine.balancer = balancer == "lqr" ? kickdyn::BalancerKind::Lqr : kickdyn::BalancerKind::Preview;
+  config.engine.kick_foot = foot == "left" ? kickdyn::KickFoot::Left : kickdyn::KickFoot::Right;
+  const double mirror = foot == "left" ? -1.0 : 1.0;
+  config.request.kick_foot = config.engine.kick_foot;
+  config.request.ball = Eigen::Vector2d(bx, mirror * by);
+  config.request.direction = kickdyn::KickRequest<double>::directionFromDegrees(mirror * direction);
+  config.request.duration = duration;
+  config.request.speed = speed;
+
+  std::error_code error;
+  std::filesystem::create_directories(out, error);
+  std::string render_message = "this build has no MuJoCo renderer (EGL)";
+#ifdef KICKDYN_NAO_KICK_SIM_RENDER
+  if (png) {
+    config.on_ball_contact = [&](kickdyn::sim::MujocoPlant& plant) {
+      const Eigen::Vector3d ball_position = plant.ballPosition();
+      render_message = kickdyn_examples::renderFrame(plant.model(), plant.data(),
+                                                     {ball_position.x(), ball_position.y(), 0.15},
+                                                     out + "/ball_contact.png");
+    };
+  }
+#endif
+  kickdyn::sim::KickSimulationResult result;
+  try {
+    result = kickdyn::sim::simulateKick(config);
+  } catch (const std::invalid_argument& e) {
+    return refuse("invalid_input", e.what());
+  }
+  if (!result.started) {
+    return refuse(result.status, "the engine refused the kick request (status " + result.status + ")");
+  }
+  if (!writeCsv(out + "/nao_kick_sim.csv", result)) {
+    return refuse("io_error", "cannot write the CSV file into " + out);
+  }
+  if (kickdyn_examples::gnuplotAvailable()) {
+    plot(out);
+  }
+  if (png && !render_message.empty()) {
+    std::cerr << "nao_kick_sim: --png: " << render_message << '\n';
+  } else if (png && !result.ball_hit) {
+    std::cerr << "nao_kick_sim: --png: the ball was never hit; ball_contact.png shows the end of the run\n";
+  }
+  Json json{{"status", result.status},
+            {"fell", result.fell},
+            {"max_tilt_deg", result.max_tilt_deg},
+            {"min_cop_margin_m", result.min_cop_margin_m},
+            {"zmp_vs_cop_rms_m", result.zmp_vs_cop_rms_m},
+            {"ball_distance_m", result.ball_distance_m},
+            {"ball_direction_deg", mirror * result.ball_direction_deg},
+            {"ball_speed_mps", result.ball_speed_mps},
+            {"fall_reason", result.fall_reason},
+            {"fall_time_s", result.fall_time},
+            {"balancer", balancer},
+            {"foot", foot},
+            {"cycles", result.cycles}};
+  std::cout << json.dump() << '\n';
+  return 0;
+}

@@ -1,0 +1,256 @@
+/// @file mjcf_scene.hpp
+/// A MuJoCo scene (MJCF text) written from a RobotDescription: the robot with a free-floating base, simple
+/// collision geometry, position servos, coupled (mimic) joints as equality constraints, a floor and a ball.
+///
+/// Needs no MuJoCo (it only writes text); kickdyn/sim/mujoco_plant.hpp loads it. The scene is the description's
+/// own numbers (masses, COMs, COM-centred inertias, joint frames, axes, limits, efforts), so the engine's model and
+/// the simulated robot are the same rigid bodies; only what a description does not hold is added here:
+///   * collision geometry: a box under each sole (the bounding box of its outline, from the sole plane up to
+///     `sole_box_height`) and a capsule from each link's origin to each child joint's origin (skipped where the
+///     child carries a sole box); robot geoms collide with the floor and the ball, and the sole boxes also with
+///     each other (so a kick foot that scrapes the support foot is a contact, not a pass-through);
+///   * actuators: one `position` servo per independent revolute joint, torque limited to the joint's effort limit
+///     × `torque_scale`; joint damping and armature (MuJoCo 2.2's position servo has no kv);
+///   * mimic joints: `<equality><joint>` with the mimic's multiplier and offset, no actuator of their own;
+///   * a gyro site at the IMU link's origin; the ball as a free sphere with rolling friction.
+/// Units SI, angles in radians (`<compiler angle="radian">`), world z up, gravity −9.81 m/s² along z.
+#pragma once
+
+#include "kickdyn/config.hpp"
+#include "kickdyn/model/robot_description.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace kickdyn::sim {
+
+/// A sole: the link whose frame lies on the sole plane and its outline there ((x, y) [m], any order).
+struct SoleGeometry {
+  std::string link;
+  std::vector<Eigen::Vector2d> outline;
+};
+
+/// Everything the scene adds to the description. Defaults: a NAO-sized robot on a 1 ms step.
+struct SceneOptions {
+  std::string base_link = "torso";   ///< the link that gets the free joint (the description's root)
+  std::string imu_link = "torso";    ///< the gyro's link (site at its origin, its axes)
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();        ///< [m] initial base position in the world
+  Eigen::Quaterniond base_orientation = Eigen::Quaterniond::Identity();
+  std::vector<SoleGeometry> soles;
+  double sole_box_height = 0.035;    ///< [m] sole boxes reach this far up: a foot 20 mm up meets the ball centre
+  double capsule_radius = 0.015;     ///< [m] limbs
+  double min_capsule_length = 0.005; ///< [m] shorter link-to-joint segments get no capsule
+  double timestep = 0.001;           ///< [s]
+  double friction = 1.0;             ///< sliding friction of the floor and the soles
+  double position_gain = 400.0;      ///< [N m/rad] servo stiffness (assumed, docs/simulation.md)
+  double joint_damping = 0.2;        ///< [N m s/rad]
+  double armature = 0.001;           ///< [kg m²] reflected rotor inertia per joint
+  double torque_scale = 1.0;         ///< × each joint's effort limit
+  double mass_scale = 1.0;           ///< × every link's mass and inertia
+  bool elliptic_cones = true;        ///< friction cone (the ball's roll depends on it, docs/simulation.md)
+  bool with_ball = true;
+  Eigen::Vector3d ball_position = Eigen::Vector3d(0.15, -0.09, 0.05);  ///< [m] centre in the world
+  double ball_radius = 0.05;         ///< [m] SPL ball since 2016: 100 mm
+  double ball_mass = 0.044;          ///< [kg] 44 g
+  double ball_rolling_friction = 0.0021;  ///< [m] torque/normal force; ≈ 0.3 m/s² rolling deceleration
+};
+
+namespace detail {
+
+inline std::string numbers(std::initializer_list<double> values) {
+  std::string text;
+  char buffer[32];
+  for (const double value : values) {
+    std::snprintf(buffer, sizeof buffer, "%.17g", value);
+    if (!text.empty()) {
+      text += ' ';
+    }
+    text += buffer;
+  }
+  return text;
+}
+
+inline std::string vec(const Eigen::Vector3d& v) { return numbers({v.x(), v.y(), v.z()}); }
+
+inline std::string quat(const Eigen::Quaterniond& q) { return numbers({q.w(), q.x(), q.y(), q.z()}); }
+
+inline const SoleGeometry* soleOf(const SceneOptions& options, const std::string& link) {
+  for (const auto& sole : options.soles) {
+    if (sole.link == link) {
+      return &sole;
+    }
+  }
+  return nullptr;
+}
+
+class MjcfWriter {
+ public:
+  MjcfWriter(const RobotDescription& robot, const SceneOptions& options) : robot_(robot), options_(options) {}
+
+  std::string write() {
+    robot_.validate();
+    if (robot_.findLink(options_.base_link) == nullptr) {
+      throw std::invalid_argument("kickdyn::sim::mjcfScene: no base link '" + options_.base_link + "'");
+    }
+    if (robot_.findLink(options_.imu_link) == nullptr) {
+      throw std::invalid_argument("kickdyn::sim::mjcfScene: no IMU link '" + options_.imu_link + "'");
+    }
+    for (const auto& sole : options_.soles) {
+      if (robot_.findLink(sole.link) == nullptr || sole.outline.size() < 3) {
+        throw std::invalid_argument("kickdyn::sim::mjcfScene: sole '" + sole.link +
+                                    "' names no link or has fewer than 3 outline points");
+      }
+    }
+    for (const auto& joint : robot_.joints) {
+      if (joint.child == options_.base_link) {
+        throw std::invalid_argument("kickdyn::sim::mjcfScene: base link '" + options_.base_link +
+                                    "' is not the description's root");
+      }
+    }
+    if (!(options_.timestep > 0.0) || !(options_.position_gain > 0.0) || !(options_.mass_scale > 0.0) ||
+        !(options_.torque_scale > 0.0) || !(options_.friction > 0.0) || options_.joint_damping < 0.0 ||
+        options_.armature < 0.0) {
+      throw std::invalid_argument("kickdyn::sim::mjcfScene: timestep, gain, mass/torque scale and friction must "
+                                  "be positive, damping and armature non-negative");
+    }
+    out_ += "<mujoco model=\"" + robot_.name + "\">\n";
+    out_ += "  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"true\"/>\n";
+    out_ += "  <option timestep=\"" + numbers({options_.timestep}) + "\" gravity=\"0 0 -9.81\" cone=\"" +
+            (options_.elliptic_cones ? "elliptic" : "pyramidal") + "\" integrator=\"Euler\"/>\n";
+    out_ += "  <size njmax=\"500\" nconmax=\"200\"/>\n";
+    out_ += "  <worldbody>\n";
+    out_ += "    <light pos=\"0 0 3\" dir=\"0 0 -1\" directional=\"true\"/>\n";
+    out_ += "    <geom name=\"floor\" type=\"plane\" size=\"5 5 0.1\" contype=\"0\" conaffinity=\"1\" condim=\"3\" "
+            "rgba=\"0.25 0.55 0.25 1\" friction=\"" + numbers({options_.friction, 0.005, 0.0001}) + "\"/>\n";
+    writeBody(options_.base_link, nullptr, 2);
+    if (options_.with_ball) {
+      out_ += "    <body name=\"ball\" pos=\"" + vec(options_.ball_position) + "\">\n";
+      out_ += "      <freejoint name=\"ball\"/>\n";
+      const double r = options_.ball_radius;
+      const double inertia = 2.0 / 3.0 * options_.ball_mass * r * r;  // a thin foam shell
+      out_ += "      <inertial pos=\"0 0 0\" mass=\"" + numbers({options_.ball_mass}) + "\" diaginertia=\"" +
+              numbers({inertia, inertia, inertia}) + "\"/>\n";
+      out_ += "      <geom name=\"ball\" type=\"sphere\" size=\"" + numbers({r}) +
+              "\" contype=\"1\" conaffinity=\"1\" condim=\"6\" rgba=\"1 0.45 0 1\" friction=\"" +
+              numbers({options_.friction, 0.005, options_.ball_rolling_friction}) + "\"/>\n";
+      out_ += "    </body>\n";
+    }
+    out_ += "  </worldbody>\n";
+    writeCoupling();
+    writeActuators();
+    out_ += "  <sensor>\n    <gyro name=\"gyro\" site=\"imu\"/>\n  </sensor>\n";
+    out_ += "</mujoco>\n";
+    return out_;
+  }
+
+ private:
+  void writeBody(const std::string& link_name, const JointDescription* joint, int depth) {
+    const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
+    const LinkDescription& link = *robot_.findLink(link_name);
+    if (joint == nullptr) {
+      out_ += indent + "<body name=\"" + link.name + "\" pos=\"" + vec(options_.base_position) + "\" quat=\"" +
+              quat(options_.base_orientation) + "\">\n";
+      out_ += indent + "  <freejoint name=\"base\"/>\n";
+    } else {
+      const Eigen::Quaterniond rotation(joint->parent_T_joint.rotation());
+      out_ += indent + "<body name=\"" + link.name + "\" pos=\"" + vec(joint->parent_T_joint.translation()) +
+              "\" quat=\"" + quat(rotation) + "\">\n";
+      if (joint->type == JointType::Revolute) {
+        out_ += indent + "  <joint name=\"" + joint->name + "\" type=\"hinge\" axis=\"" +
+                vec(joint->axis.normalized()) + "\" range=\"" + numbers({joint->lower, joint->upper}) +
+                "\" damping=\"" + numbers({options_.joint_damping}) + "\" armature=\"" +
+                numbers({options_.armature}) + "\"/>\n";
+      }
+    }
+    if (link.mass > 0.0) {
+      const Eigen::Matrix3d& i = link.inertia_about_com;
+      const double s = options_.mass_scale;
+      out_ += indent + "  <inertial pos=\"" + vec(link.com) + "\" mass=\"" + numbers({s * link.mass}) +
+              "\" fullinertia=\"" +
+              numbers({s * i(0, 0), s * i(1, 1), s * i(2, 2), s * i(0, 1), s * i(0, 2), s * i(1, 2)}) + "\"/>\n";
+    }
+    if (link.name == options_.imu_link) {
+      out_ += indent + "  <site name=\"imu\" pos=\"0 0 0\"/>\n";
+    }
+    if (const SoleGeometry* sole = soleOf(options_, link.name)) {
+      writeSoleBox(*sole, indent + "  ");
+    }
+    for (const auto& child : robot_.joints) {
+      if (child.parent != link.name) {
+        continue;
+      }
+      const Eigen::Vector3d to = child.parent_T_joint.translation();
+      if (to.norm() >= options_.min_capsule_length && soleOf(options_, child.child) == nullptr) {
+        out_ += indent + "  <geom type=\"capsule\" size=\"" + numbers({options_.capsule_radius}) +
+                "\" rgba=\"0.85 0.85 0.85 1\" fromto=\"" +
+                numbers({0.0, 0.0, 0.0, to.x(), to.y(), to.z()}) + "\" contype=\"1\" conaffinity=\"0\"/>\n";
+      }
+      writeBody(child.child, &child, depth + 1);
+    }
+    out_ += indent + "</body>\n";
+  }
+
+  void writeSoleBox(const SoleGeometry& sole, const std::string& indent) {
+    Eigen::Vector2d low = sole.outline.front();
+    Eigen::Vector2d high = low;
+    for (const auto& point : sole.outline) {
+      low = low.cwiseMin(point);
+      high = high.cwiseMax(point);
+    }
+    const Eigen::Vector2d centre = 0.5 * (low + high);
+    const Eigen::Vector2d half = 0.5 * (high - low);
+    const double half_height = 0.5 * options_.sole_box_height;
+    out_ += indent + "<geom name=\"" + sole.link + "\" type=\"box\" pos=\"" +
+            numbers({centre.x(), centre.y(), half_height}) + "\" size=\"" +
+            numbers({half.x(), half.y(), half_height}) + "\" contype=\"5\" conaffinity=\"4\" condim=\"3\" "
+            "rgba=\"0.3 0.35 0.8 1\" friction=\"" +
+            numbers({options_.friction, 0.005, 0.0001}) + "\"/>\n";
+    out_ += indent + "<site name=\"" + sole.link + "\" pos=\"0 0 0\"/>\n";
+  }
+
+  void writeCoupling() {
+    std::string lines;
+    for (const auto& joint : robot_.joints) {
+      if (joint.type == JointType::Revolute && joint.mimic) {
+        lines += "    <joint joint1=\"" + joint.name + "\" joint2=\"" + joint.mimic->joint + "\" polycoef=\"" +
+                 numbers({joint.mimic->offset, joint.mimic->multiplier, 0.0, 0.0, 0.0}) + "\"/>\n";
+      }
+    }
+    if (!lines.empty()) {
+      out_ += "  <equality>\n" + lines + "  </equality>\n";
+    }
+  }
+
+  void writeActuators() {
+    out_ += "  <actuator>\n";
+    for (const auto& joint : robot_.joints) {
+      if (joint.type != JointType::Revolute || joint.mimic) {
+        continue;
+      }
+      const double effort = std::isfinite(joint.effort_limit) ? joint.effort_limit * options_.torque_scale
+                                                              : std::numeric_limits<double>::max();
+      out_ += "    <position name=\"" + joint.name + "\" joint=\"" + joint.name + "\" kp=\"" +
+              numbers({options_.position_gain}) + "\" ctrlrange=\"" + numbers({joint.lower, joint.upper}) +
+              "\" forcerange=\"" + numbers({-effort, effort}) + "\"/>\n";
+    }
+    out_ += "  </actuator>\n";
+  }
+
+  const RobotDescription& robot_;
+  const SceneOptions& options_;
+  std::string out_;
+};
+
+}  // namespace detail
+
+/// The MJCF text of `robot` in its scene. Throws std::invalid_argument for an invalid description (validate()),
+/// unknown base/IMU/sole links, a base that is not the root, or non-physical options.
+inline std::string mjcfScene(const RobotDescription& robot, const SceneOptions& options) {
+  return detail::MjcfWriter(robot, options).write();
+}
+
+}  // namespace kickdyn::sim

@@ -1,0 +1,150 @@
+// The MuJoCo component (label "sim"): the scene written from the NAO description is the engine's rigid-body model
+// (MuJoCo's own compiler and kinematics as the second algorithm: masses, COM, sole poses over random postures), the
+// robot stands in the kick stance, bad scene options are refused, and a closed-loop kick is deterministic and its
+// record consistent. Whether the kicks keep the robot up is measured by tools/sim_matrix.sh and reported in
+// docs/simulation.md, not asserted here.
+#include <catch2/catch.hpp>
+
+#include "kickdyn/kinematics/com.hpp"
+#include "kickdyn/kinematics/forward.hpp"
+#include "kickdyn/robots/nao.hpp"
+#include "kickdyn/robots/nao_feet.hpp"
+#include "kickdyn/sim/kick_simulation.hpp"
+#include "kickdyn/sim/mjcf_scene.hpp"
+#include "kickdyn/sim/mujoco_plant.hpp"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+namespace {
+
+using kickdyn::sim::MujocoPlant;
+using kickdyn::sim::SceneOptions;
+
+SceneOptions naoScene() {
+  SceneOptions options;
+  for (const auto side : {kickdyn::nao::Side::Left, kickdyn::nao::Side::Right}) {
+    kickdyn::sim::SoleGeometry sole;
+    sole.link = side == kickdyn::nao::Side::Left ? "l_sole" : "r_sole";
+    for (const auto& point : kickdyn::nao::soleOutline<double>(side)) {
+      sole.outline.push_back(point);
+    }
+    options.soles.push_back(sole);
+  }
+  return options;
+}
+
+}  // namespace
+
+TEST_CASE("sim scene: MuJoCo's bodies are the engine model's (mass, COM, sole pose)", "[sim]") {
+  for (const auto version : {kickdyn::nao::Version::V5, kickdyn::nao::Version::V6}) {
+    const kickdyn::RobotDescription robot = kickdyn::nao::description(version);
+    SceneOptions options = naoScene();
+    options.with_ball = false;
+    const kickdyn::Model<double> model(robot, "l_sole");
+    kickdyn::Workspace<double> workspace(model);
+    MujocoPlant plant(kickdyn::sim::mjcfScene(robot, options), robot, model.coordinateNames());
+    CHECK(mj_getTotalmass(plant.model()) == Approx(robot.totalMass()).epsilon(1e-12));
+
+    std::mt19937 rng(7U);
+    const Eigen::Index n = model.numCoordinates();
+    const Eigen::Index r_sole = model.requireLink("r_sole");
+    const int torso = mj_name2id(plant.model(), mjOBJ_BODY, "torso");
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::VectorXd q(n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const kickdyn::JointDescription* joint = robot.findJoint(model.coordinateName(i));
+        std::uniform_real_distribution<double> within(joint->lower, joint->upper);
+        q(i) = within(rng);
+      }
+      plant.place(q, "l_sole", Eigen::Vector3d::Zero());  // MuJoCo's world is now the l_sole frame
+      kickdyn::computeForwardKinematics(model, workspace, q);
+      const Eigen::Vector3d com = kickdyn::centerOfMass(model, workspace);
+      const Eigen::Map<const Eigen::Vector3d> mujoco_com(plant.data()->subtree_com + 3 * torso);
+      CHECK((mujoco_com - com).norm() < 1e-12);
+      const kickdyn::PluckerTransform<double> sole = kickdyn::linkPose(model, workspace, r_sole);
+      const Eigen::Isometry3d mujoco_sole = plant.sitePose("r_sole");
+      CHECK((mujoco_sole.translation() - sole.translation).norm() < 1e-12);
+      CHECK((mujoco_sole.linear() - sole.rotation).norm() < 1e-12);
+      CHECK((plant.jointAngles() - q).norm() < 1e-15);
+    }
+  }
+}
+
+TEST_CASE("sim scene: scaled masses and the refusals of bad options", "[sim]") {
+  const kickdyn::RobotDescription robot = kickdyn::nao::description(kickdyn::nao::Version::V5);
+  SceneOptions options = naoScene();
+  options.mass_scale = 1.1;
+  const kickdyn::Model<double> model(robot, "l_sole");
+  MujocoPlant plant(kickdyn::sim::mjcfScene(robot, options), robot, model.coordinateNames());
+  CHECK(mj_getTotalmass(plant.model()) == Approx(1.1 * robot.totalMass() + options.ball_mass).epsilon(1e-12));
+
+  SceneOptions bad = naoScene();
+  bad.friction = 0.0;
+  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(robot, bad), std::invalid_argument);
+  bad = naoScene();
+  bad.base_link = "LThigh";  // not the description's root
+  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(robot, bad), std::invalid_argument);
+  bad = naoScene();
+  bad.soles[0].link = "no_such_link";
+  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(robot, bad), std::invalid_argument);
+  CHECK_THROWS_AS(MujocoPlant("<mujoco><worldbody><bad/></worldbody></mujoco>", robot, model.coordinateNames()),
+                  std::invalid_argument);
+}
+
+TEST_CASE("sim scene: the NAO stands in the kick stance for two seconds", "[sim]") {
+  const kickdyn::KickEngine<double> engine{kickdyn::KickEngineConfig<double>{}};
+  const kickdyn::RobotDescription& robot = engine.description();
+  SceneOptions options = naoScene();
+  options.with_ball = false;
+  MujocoPlant plant(kickdyn::sim::mjcfScene(robot, options), robot, engine.model().coordinateNames());
+  plant.place(engine.stance(), "l_sole", Eigen::Vector3d::Zero());
+  plant.step(2000);
+  double force = 0.0;
+  Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+  for (const auto& contact : plant.floorContacts()) {
+    CAPTURE(contact.geom);
+    CHECK((contact.geom == "l_sole" || contact.geom == "r_sole"));
+    force += contact.normal_force;
+    moment += contact.normal_force * contact.position.head<2>();
+  }
+  // All the weight on the floor, its centre of pressure between the feet (the stance COM's projection).
+  CHECK(force == Approx(robot.totalMass() * 9.81).epsilon(0.01));
+  const Eigen::Vector2d cop = moment / force;
+  CHECK((cop - engine.stanceCom().head<2>()).norm() < 0.01);
+  const Eigen::Vector3d torso_z = plant.bodyPose("torso").linear().col(2);
+  CHECK(std::acos(std::min(1.0, torso_z.z())) < 0.035);  // 2°
+  CHECK(plant.sitePose("l_sole").translation().norm() < 0.002);  // the support sole has not slid
+}
+
+TEST_CASE("sim kick: a closed-loop kick is deterministic and its record consistent", "[sim]") {
+  kickdyn::sim::KickSimulationConfig config;
+  config.request.kick_foot = config.engine.kick_foot;
+  config.request.ball = Eigen::Vector2d(0.15, -0.09);
+  config.roll_time = 1.0;
+  const kickdyn::sim::KickSimulationResult first = kickdyn::sim::simulateKick(config);
+  const kickdyn::sim::KickSimulationResult second = kickdyn::sim::simulateKick(config);
+  REQUIRE(first.started);
+  REQUIRE(first.samples.size() == second.samples.size());
+  CHECK(first.ball_distance_m == second.ball_distance_m);
+  CHECK(first.max_tilt_deg == second.max_tilt_deg);
+  CHECK(first.fell == second.fell);
+  // The record agrees with the summary: the largest tilt, the smallest COP margin, the ball's displacement.
+  bool any_cop = false;
+  for (const auto& sample : first.samples) {
+    if (!first.fell || sample.time <= first.fall_time) {
+      CHECK(sample.tilt_deg <= first.max_tilt_deg);
+    }
+    any_cop = any_cop || sample.cop_valid;
+  }
+  CHECK(any_cop);
+  CHECK(std::isfinite(first.zmp_vs_cop_rms_m));
+  const Eigen::Vector2d moved = first.samples.back().ball.head<2>() - config.request.ball;
+  CHECK(moved.norm() == Approx(first.ball_distance_m).margin(1e-6));
+  if (first.fell) {
+    CHECK_FALSE(first.fall_reason.empty());
+    CHECK(first.fall_time > 0.0);
+  }
+}
