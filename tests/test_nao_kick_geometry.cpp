@@ -71,4 +71,16 @@ TEMPLATE_TEST_CASE("NAO kick geometry validates and mirrors", "[nao][kick]", flo
   bad = right;
   bad.start.z() = Scalar(-1);
   CHECK_THROWS_WITH(bad.validate(), Catch::Contains("start"));
+  // The foot clearance: the NAO's ankle height as the "low" bound, a negative clearance refused.
+  CHECK(right.foot_clearance_height == Scalar(kickdyn::nao::kFootHeight));
+  CHECK(right.foot_clearance > Scalar(0));
+  bad = right;
+  bad.foot_clearance = Scalar(-0.001);
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("foot_clearance"));
+  CHECK_FALSE(bad.plausible());
+  // The strike circle's centre shift mirrors with the rest.
+  auto shifted = right;
+  shifted.strike_centre_shift = typename kickdyn::KickGeometry<Scalar>::Vector2(Scalar(0.01), Scalar(0.02));
+  CHECK(shifted.mirrored().strike_centre_shift.y() == -shifted.strike_centre_shift.y());
+  CHECK(shifted.mirrored().strike_centre_shift.x() == shifted.strike_centre_shift.x());
 }
