@@ -23,6 +23,7 @@
 #include "kickdyn/engine/kick_strength.hpp"
 #include "kickdyn/engine/support_polygon.hpp"
 #include "kickdyn/estimation/joint_motion_estimator.hpp"
+#include "kickdyn/kick/foot_clearance.hpp"
 #include "kickdyn/kick/kick_foot_trajectory.hpp"
 #include "kickdyn/kinematics/com.hpp"
 #include "kickdyn/kinematics/com_ik.hpp"
@@ -186,7 +187,7 @@ class KickEngine {
     return Status::Ok;
   }
 
-  /// How far the strike circle's centre was moved forward for the last started kick (buildReachable) [m].
+  /// How far the strike circle's centre was moved (along the kick direction) for the last started kick [m].
   Scalar strikeCircleShift() const noexcept { return strike_shift_; }
   /// After start() returned Unreachable: the kick-leg joint at (or within reach_joint_margin of) its limit, and when
   /// on the last tried curve [s]; nullptr when start() did not fail on the joint limits.
@@ -194,6 +195,8 @@ class KickEngine {
     return reach_failure_joint_ < 0 ? nullptr : ik_.kickLeg().jointNames()[static_cast<std::size_t>(reach_failure_joint_)].c_str();
   }
   Scalar reachFailureTime() const noexcept { return reach_failure_time_; }
+  /// The kick sole's closest approach to the support sole while low on the last built curve (foot_clearance.hpp).
+  const FootClearance<Scalar>& footClearance() const noexcept { return foot_clearance_; }
 
   /// start() with the foot speed from a desired ball distance or speed (kick_strength.hpp); request.speed is
   /// replaced, and the trajectory caps it at the reach limit (trajectory().speed()).
@@ -376,9 +379,11 @@ class KickEngine {
   /// of that posture): the NAO's hip-pitch, knee and ankle limits bound the wind-up behind the hip more tightly than
   /// the reach sphere. If a kick-leg joint comes within reach_joint_margin of a limit (the ankles only near the ball),
   /// the knee straighter than reach_min_knee_bend, or the kick sole misses its demand, the centre of the strike
-  /// circle (the support hip's x, y in Fig. 1b) moves forward by reach_shift (a shorter wind-up) and the curve is
-  /// rebuilt, at most reach_attempts times. Refusals: the trajectory's status, or Unreachable; then the last started
-  /// kick stays as it was.
+  /// circle (the support hip's x, y in Fig. 1b) moves along the kick direction until the strike-out point s1 lies
+  /// reach_shift closer to the ball (a shorter wind-up) and the curve is rebuilt, at most reach_attempts times. A
+  /// curve on which the kick sole comes closer than geometry.foot_clearance to the support sole while lower than
+  /// geometry.foot_clearance_height is refused with FeetCollide (foot_clearance.hpp). Refusals: the trajectory's
+  /// status, FeetCollide or Unreachable; then the last started kick stays as it was.
   Status buildReachable(const KickRequest<Scalar>& request) noexcept {
     KickGeometry<Scalar> geometry = config_.geometry;
     // The posture of the kick phase: the COM IK's answer for the COM on the target ZMP, the torso leaned, the kick
@@ -403,6 +408,16 @@ class KickEngine {
       const Status status = trajectory_.build(geometry, request);
       if (status != Status::Ok) {
         return attempt == 0 ? status : Status::Unreachable;
+      }
+      // The kick sole must not pass through the support sole while it is low (both outlines in the support frame,
+      // the kick foot keeping the support foot's orientation).
+      const nao::Side support_side = config_.kick_foot == KickFoot::Right ? nao::Side::Left : nao::Side::Right;
+      const nao::Side kick_side = support_side == nao::Side::Left ? nao::Side::Right : nao::Side::Left;
+      foot_clearance_ = kickFootClearance(trajectory_, nao::soleOutline<Scalar>(kick_side),
+                                          nao::soleOutline<Scalar>(support_side), geometry.foot_clearance_height,
+                                          kClearanceSamples);
+      if (!(foot_clearance_.distance >= geometry.foot_clearance)) {
+        return Status::FeetCollide;
       }
       // Every sample through the COM IK as the kick phase will run it: the torso moves to keep the COM while the
       // kick leg swings, which moves the hip relative to the trajectory.
@@ -433,12 +448,34 @@ class KickEngine {
         reach_failure_time_ = t;
       }
       if (reach_failure_joint_ < 0) {
-        strike_shift_ = geometry.support_hip.x() - config_.geometry.support_hip.x();
+        strike_shift_ = geometry.strike_centre_shift.norm();
         return Status::Ok;
       }
-      geometry.support_hip.x() += config_.reach_shift;  // a shorter wind-up: the strike circle's centre forward
+      shortenWindUp(geometry);
     }
     return Status::Unreachable;
+  }
+  /// Moves the strike circle's centre (geometry.strike_centre_shift, right-foot description) along the kick
+  /// direction d of the last built curve so that the circle meets the kick line reach_shift closer to the ball than
+  /// that curve's s1 (Wenk & Röfer 2014, Fig. 1b): on the line b + λd the circle around c is met behind b at
+  /// λ = −w·d − √((w·d)² − ‖w‖² + r²), w = b − c, and moving c by δd moves that λ by δ.
+  void shortenWindUp(KickGeometry<Scalar>& geometry) const noexcept {
+    using std::sqrt;
+    const Scalar flip = config_.kick_foot == KickFoot::Left ? Scalar(-1) : Scalar(1);
+    const Vector2 d = trajectory_.direction();
+    const Vector2 b = trajectory_.ballReference();
+    const Vector2 centre(geometry.support_hip.x() + geometry.strike_centre_shift.x(),
+                         flip * (geometry.support_hip.y() + geometry.strike_centre_shift.y()));
+    const Vector2 w = b - centre;
+    const Scalar half = w.dot(d);
+    const Scalar discriminant = half * half - w.squaredNorm() + geometry.strike_radius * geometry.strike_radius;
+    const Scalar s1 = (trajectory_.referencePoints().col(1).template head<2>() - b).dot(d);
+    Scalar shift = config_.reach_shift;
+    if (discriminant > Scalar(0)) {
+      shift = std::max(shift, s1 + config_.reach_shift - (-half - sqrt(discriminant)));
+    }
+    geometry.strike_centre_shift.x() += shift * d.x();
+    geometry.strike_centre_shift.y() += flip * shift * d.y();
   }
   /// The COM IK run to convergence (at most 10 solves) from q; the last result.
   nao::ComIkResult<Scalar> solvePosture(const nao::ComIkDemand<Scalar>& demand, VectorX& q) noexcept {
@@ -776,6 +813,8 @@ class KickEngine {
   Scalar strike_shift_ = Scalar(0);
   int reach_failure_joint_ = -1;
   Scalar reach_failure_time_ = Scalar(0);
+  static constexpr int kClearanceSamples = 450;  // 2 ms steps of a 0.9 s kick: ~2 mm of travel at 1 m/s
+  FootClearance<Scalar> foot_clearance_;
   VectorX predicted_;
   VectorX reach_q_;
   std::array<Eigen::Index, 6> kick_columns_{};
