@@ -21,16 +21,35 @@ run() {  # label, then nao_kick_sim arguments
 }
 echo "| set | arguments | status | fell | reason | max tilt [°] | min COP margin [m] | ZMP−COP RMS [m] | ball [m] | ball dir [°] | ball speed [m/s] |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
+# Balls per direction (right foot; mirrored for the left): where the engine accepts kicks of that direction.
+balls_for() {
+  case $1 in
+    0) echo "0.15,-0.09 0.16,-0.09 0.15,-0.10" ;;
+    25) echo "0.15,-0.09 0.16,-0.10 0.15,-0.10" ;;
+    50) echo "${KICKDYN_SIM_BALLS_50:-0.15,-0.11 0.16,-0.11 0.15,-0.12}" ;;
+    80) echo "${KICKDYN_SIM_BALLS_80:-0.15,-0.12 0.16,-0.12 0.15,-0.13}" ;;
+  esac
+}
 if [[ $what == matrix || $what == all ]]; then
   for balancer in preview lqr; do
     for foot in right left; do
       for direction in 0 25 50 80; do
-        for ball in 0.15,-0.09 0.17,-0.09 0.15,-0.11; do
+        for ball in $(balls_for "$direction"); do
           run matrix --balancer "$balancer" --foot "$foot" --direction "$direction" --ball "$ball"
         done
       done
     done
-  done
+  done | tee "$out/matrix.md"
+  # Per demanded direction, over the kicks the engine started: falls, and the ball direction's error (mean, σ).
+  echo
+  echo "| direction [°] | kicks started | falls | ball moved ≥ 0.3 m | direction error mean [°] | σ [°] |"
+  echo "|---|---|---|---|---|---|"
+  awk -F'|' '$5 ~ /true|false/ {
+      split($3, a, " "); for (i = 1; i <= length(a); ++i) if (a[i] == "--direction") d = a[i + 1];
+      n[d]++; if ($5 ~ /true/) f[d]++; if ($10 + 0 >= 0.3) { m[d]++; e = $11 - d; s[d] += e; q[d] += e * e }
+    } END {
+      for (d in n) { k = m[d] + 0; mean = k ? s[d] / k : 0; sd = k > 1 ? sqrt((q[d] - k * mean * mean) / (k - 1)) : 0;
+        printf "| %s | %d | %d | %d | %.1f | %.1f |\n", d, n[d], f[d] + 0, k, mean, sd } }' "$out/matrix.md" | sort -t'|' -k2 -n
 fi
 if [[ $what == robustness || $what == all ]]; then
   for balancer in preview lqr; do
