@@ -259,3 +259,20 @@ TEST_CASE("kick engine: no command moves a joint faster than its velocity limit"
     CHECK(worstStepRatio(slow, log) <= 0.2 + 1e-9);
   }
 }
+
+TEST_CASE("kick engine: the LQR's default kick by estimate and velocity limit (diagnostic, prints)", "[.diag]") {
+  for (const JointEstimateKind kind : {JointEstimateKind::Kalman, JointEstimateKind::DelayedCommand}) {
+    for (const double scale : {1.0, 100.0}) {
+      auto config = engineConfig<double>(BalancerKind::Lqr, KickFoot::Right, kind);
+      config.velocity_limit_scale = scale;
+      KickEngine<double> engine(config);
+      REQUIRE(engine.start(defaultRequest<double>(KickFoot::Right)) == Status::Ok);
+      const auto summary = kickdyn::runKick(engine, 42U);
+      WARN((kind == JointEstimateKind::Kalman ? "kalman" : "delayed") << " scale " << scale << ": status "
+           << kickdyn::statusName(summary.status) << " after " << summary.cycles << " cycles, rate-limited cycles "
+           << summary.rate_limited_cycles << ", foot error " << summary.max_foot_error << ", true margin "
+           << summary.min_true_support_margin << ", estimate vs true ZMP max " << summary.max_estimate_zmp_error
+           << " RMS " << summary.rms_estimate_zmp_error);
+    }
+  }
+}

@@ -115,7 +115,8 @@ struct KickEngineConfig {
   Scalar max_joint_deviation = Scalar(0.35);
   Scalar max_rate_deviation = Scalar(4);  ///< ... or its rate this far from the commanded rate [rad/s] (Kalman)
   /// No command moves a joint faster than this fraction of its velocity limit (URDF5, NAO_FACTS §2; 4.16 rad/s for
-  /// the roll joints and HipYawPitch, 6.40 rad/s for the leg pitch joints); the abort blend included. In (0, 1].
+  /// the roll joints and HipYawPitch, 6.40 rad/s for the leg pitch joints); the abort blend included. In (0, 100]:
+  /// above 1 the commands may be faster than the NAO's motors (for comparisons on the built-in plant only).
   Scalar velocity_limit_scale = Scalar(1);
   Scalar max_kick_foot_error = Scalar(0.01);  ///< kick foot this far from its demand (IK clamped): Unreachable [m]
   Scalar max_gyro_rate = Scalar(2.0);    ///< torso angular speed beyond this: falling [rad/s]

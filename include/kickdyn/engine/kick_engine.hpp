@@ -310,7 +310,7 @@ class KickEngine {
     else if (c.abort_cycles < 1) problem = "abort_cycles must be >= 1";
     else if (!positive(c.max_joint_deviation)) problem = "max_joint_deviation must be positive";
     else if (!positive(c.max_rate_deviation)) problem = "max_rate_deviation must be positive";
-    else if (!(c.velocity_limit_scale > Scalar(0) && c.velocity_limit_scale <= Scalar(1))) problem = "velocity_limit_scale must be in (0, 1]";
+    else if (!(c.velocity_limit_scale > Scalar(0) && c.velocity_limit_scale <= Scalar(100))) problem = "velocity_limit_scale must be in (0, 100]";
     else if (!positive(c.max_gyro_rate)) problem = "max_gyro_rate must be positive";
     else if (!positive(c.abort_duration)) problem = "abort_duration must be positive";
     else if (!(c.sensor_limit_margin >= Scalar(0))) problem = "sensor_limit_margin must be >= 0";
