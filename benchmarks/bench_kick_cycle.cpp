@@ -1,6 +1,6 @@
 // The whole kick-engine cycle (sensor check, joint-motion estimate, ZMP of the estimate, balancer, COM IK with the
 // kick leg, limits) for both balancers, on the built-in plant, double, nao_kick's default request (V5, right foot,
-// ball (0.15, −0.07), 0°, T = 0.9 s, v = 1 m/s).
+// ball (0.15, −0.09), 0°, T = 0.9 s, v = 1 m/s).
 //
 // One repetition times ONE engine update(); the engine and plant persist across repetitions (function-local state),
 // so the repetitions walk through consecutive cycles of complete kicks (shift, kick, return; restarted when done).
@@ -56,7 +56,7 @@ void runCycle(benchmark::State& state, Rig& rig) {
       rig.plant = Rig::newPlant(rig.engine);
       rig.commands = rig.engine.makeCommands();
       kickdyn::KickRequest<double> request;
-      request.ball << 0.15, -0.07;  // nao_kick's default ball
+      request.ball << 0.15, -0.09;  // nao_kick's default ball
       benchmark::DoNotOptimize(rig.engine.start(request));
     }
     rig.plant->sense(rig.input);

@@ -76,7 +76,7 @@ set(nao_kick_json "{\"aborted\":false,\"balancer\":\"(preview|lqr)\",\"ball_cont
 kickdyn_add_cli_test(cli_nao_kick_default "${nao_kick_json}csv-ok"
   sh -c "$<TARGET_FILE:nao_kick> --out nao_kick_default && test -s nao_kick_default/nao_kick.csv && echo csv-ok")
 kickdyn_add_cli_test(cli_nao_kick_lqr_left "${nao_kick_json}"
-  sh -c "$<TARGET_FILE:nao_kick> --balancer lqr --foot left --direction 25 --out nao_kick_lqr_left")
+  sh -c "$<TARGET_FILE:nao_kick> --balancer lqr --foot left --direction 15 --out nao_kick_lqr_left")
 kickdyn_add_cli_test(cli_nao_kick_bad_option "exit=2"
   sh -c "$<TARGET_FILE:nao_kick> --balancer pid 2>&1 || echo exit=$?")
 kickdyn_add_cli_test(cli_nao_kick_bad_ball "--ball must be X,Y.*exit=2"

@@ -23,7 +23,12 @@ function(kickdyn_add_test name)
     Catch2::Catch2 ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE BATCH UNITY_BUILD_BATCH_SIZE 0)
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "unit;${ARG_LABELS}")
+  # One label per program ("unit" unless given): catch_discover_tests would split a list into separate properties.
+  set(label unit)
+  if(ARG_LABELS)
+    set(label ${ARG_LABELS})
+  endif()
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS ${label})
 endfunction()
 
 # Alone: each defines something before its first Eigen include (the allocation hooks, an Eigen plugin).
@@ -47,7 +52,7 @@ kickdyn_add_test(test_estimation test_estimation_allocation.cpp test_kalman_filt
   test_joint_motion_estimator.cpp)
 # --- kinematics and the engine (engine issue): the engine runs the leg and COM IK ---
 kickdyn_add_test(test_engine test_engine_allocation.cpp test_kinematics_allocation.cpp test_nao_leg_ik.cpp
-  test_com_ik.cpp test_kick_engine.cpp test_kick_engine_estimation.cpp)
+  test_com_ik.cpp test_kick_engine.cpp)
 # --- simulation (closed loop in MuJoCo): label "sim" ---
 if(KICKDYN_HAS_SIM)
   kickdyn_add_test(test_sim test_sim.cpp LIBS kickdyn::sim LABELS sim)

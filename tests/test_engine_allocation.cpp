@@ -1,6 +1,5 @@
-// KickEngine::update() allocates nothing, with either balancer and either joint-motion estimate (the Kalman
-// estimator and the delayed command), through every phase, for float and double, also with rejected sensor values,
-// with the velocity limiter binding and on the abort path.
+// KickEngine::update() allocates nothing, with either balancer, through every phase, for float and double, also
+// with rejected sensor values and on the abort path.
 #include "support/no_allocation.hpp"
 
 #include <catch2/catch.hpp>
@@ -12,41 +11,27 @@
 TEMPLATE_TEST_CASE("kick engine update() does not allocate", "[engine][allocation]", float, double) {
   using Scalar = TestType;
   for (const kickdyn::BalancerKind balancer : {kickdyn::BalancerKind::Preview, kickdyn::BalancerKind::Lqr}) {
-    for (const kickdyn::JointEstimateKind estimate :
-         {kickdyn::JointEstimateKind::Kalman, kickdyn::JointEstimateKind::DelayedCommand}) {
-      for (const Scalar velocity_scale : {Scalar(1), Scalar(0.2)}) {
-        kickdyn::KickEngineConfig<Scalar> config;
-        config.balancer = balancer;
-        config.joint_estimate = estimate;
-        config.velocity_limit_scale = velocity_scale;  // 0.2: the limiter binds
-        kickdyn::KickEngine<Scalar> engine(config);
-        kickdyn::SensorInput<Scalar> input = engine.makeSensorInput();
-        kickdyn::JointCommands<Scalar> commands = engine.makeCommands();
-        kickdyn::KickRequest<Scalar> request;
-        request.ball << Scalar(0.15), Scalar(-0.09);  // nao_kick's default ball
-        std::size_t violations = 0;
-        int limited = 0;
-        {
-          kickdyn::test::NoAllocationScope scope;
-          REQUIRE(engine.start(request) == kickdyn::Status::Ok);
-          const auto cycles = static_cast<long>(engine.totalDuration() / engine.cycleTime());
-          for (long k = 0; k < cycles; ++k) {
-            input.joint_angles = commands.angles;  // an ideal plant without delay
-            if (k == 50) input.joint_angles(0) = std::numeric_limits<Scalar>::quiet_NaN();
-            if (k == 60) input.gyro.y() = std::numeric_limits<Scalar>::infinity();
-            if (k == 61) input.gyro.y() = Scalar(0);
-            if (k == cycles - 20) input.gyro.x() = Scalar(5);  // falls: abort path
-            static_cast<void>(engine.update(input, commands));
-            limited = std::max(limited, engine.telemetry().rate_limited_joints);
-          }
-          violations = scope.violations();
-        }
-        CHECK(violations == 0);
-        CHECK(commands.angles.allFinite());
-        if (velocity_scale < Scalar(1)) {
-          CHECK(limited > 0);
-        }
+    kickdyn::KickEngineConfig<Scalar> config;
+    config.balancer = balancer;
+    kickdyn::KickEngine<Scalar> engine(config);
+    kickdyn::SensorInput<Scalar> input = engine.makeSensorInput();
+    kickdyn::JointCommands<Scalar> commands = engine.makeCommands();
+    kickdyn::KickRequest<Scalar> request;
+    request.ball << Scalar(0.15), Scalar(-0.09);  // nao_kick's default ball
+    std::size_t violations = 0;
+    {
+      kickdyn::test::NoAllocationScope scope;
+      REQUIRE(engine.start(request) == kickdyn::Status::Ok);
+      const auto cycles = static_cast<long>(engine.totalDuration() / engine.cycleTime());
+      for (long k = 0; k < cycles; ++k) {
+        input.joint_angles = commands.angles;  // an ideal plant without delay
+        if (k == 50) input.joint_angles(0) = std::numeric_limits<Scalar>::quiet_NaN();
+        if (k == cycles - 20) input.gyro.x() = Scalar(5);  // falls: abort path
+        static_cast<void>(engine.update(input, commands));
       }
+      violations = scope.violations();
     }
+    CHECK(violations == 0);
+    CHECK(commands.angles.allFinite());
   }
 }

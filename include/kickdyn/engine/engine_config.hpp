@@ -9,11 +9,9 @@
 #include "kickdyn/control/preview_controller.hpp"
 #include "kickdyn/control/zmp_lqr_balancer.hpp"
 #include "kickdyn/engine/kick_strength.hpp"
-#include "kickdyn/estimation/joint_motion_estimator.hpp"
 #include "kickdyn/kick/kick_geometry.hpp"
 #include "kickdyn/kick/kick_request.hpp"
 #include "kickdyn/robots/nao.hpp"
-#include "kickdyn/robots/nao_joint_motion_estimation.hpp"
 #include "kickdyn/robots/nao_kick_geometry.hpp"
 
 namespace kickdyn {
@@ -22,12 +20,6 @@ namespace kickdyn {
 enum class BalancerKind {
   Lqr,      ///< Wenk & Röfer 2014, Sect. 3.2: LQR on the support-leg joint pairs around a static COM plan
   Preview,  ///< Sect. 3.3: cart-table preview controller, the COM reached by the COM IK
-};
-
-/// How the engine estimates the joint motion whose ZMP the balance check and the LQR use (docs/engine.md).
-enum class JointEstimateKind {
-  Kalman,          ///< Wenk & Röfer 2014, Sect. 3.1: JointMotionEstimator (Kalman filters, the gyro on the support leg)
-  DelayedCommand,  ///< the delayed command, backward differences, a low-pass offset (cheaper, no gyro)
 };
 
 /// The engine's phases (docs/engine.md).
@@ -50,22 +42,6 @@ inline const char* kickPhaseName(KickPhase phase) noexcept {
     case KickPhase::Abort: return "abort";
   }
   return "unknown";
-}
-
-/// Wenk's estimator parameters with the gyro σ of the built-in plant, 0.005 rad/s (0.29°/s; NAO_FACTS gives no gyro
-/// noise). Wenk's 0.001°/s is 300× below that noise, and the filter then takes the noise for motion of the support
-/// leg: in the one run measured with it (which also used central differences) the estimate diverged within 0.05 s.
-/// The initial σ of the differences are those of a robot standing at its command (our choice: 0.05°, about the
-/// angle sensor's σ; 0.5°/s; 5°/s²): with the estimator's generic 1°, 10°/s, 100°/s² the first cycles' large gains
-/// put the gyro's noise into the support leg's accelerations.
-inline JointMotionEstimatorConfig engineEstimatorParameters() {
-  const double deg = nao::detail::kRadPerDegree;
-  JointMotionEstimatorConfig parameters = nao::jointMotionEstimatorParameters(nao::Version::V5);
-  parameters.gyro_stddev = 0.005;
-  parameters.initial_position_stddev = 0.05 * deg;
-  parameters.initial_velocity_stddev = 0.5 * deg;
-  parameters.initial_acceleration_stddev = 5.0 * deg;
-  return parameters;
 }
 
 template <typename Scalar>
@@ -102,22 +78,10 @@ struct KickEngineConfig {
   int reach_attempts = 8;                ///< ... else the strike circle moves forward, at most this many builds
   Scalar reach_shift = Scalar(0.01);     ///< ... by this much per build [m]
   int ik_iterations = 3;                 ///< bound on the COM-IK steps per cycle (warm-started)
-  JointEstimateKind joint_estimate = JointEstimateKind::Kalman;
-  /// The Kalman estimator's parameters (Wenk's, nao_joint_motion_estimation.hpp, except the gyro σ: see
-  /// engineEstimatorParameters()). The engine overwrites cycle_time, command_delay_cycles, the joint limits,
-  /// limit_margin (= sensor_limit_margin) and support_leg (0 = legs[0] = the left leg for a right kick).
-  JointMotionEstimatorConfig estimator = engineEstimatorParameters();
-  Scalar offset_filter_gain = Scalar(0.2);  ///< DelayedCommand: low-pass gain on measured − delayed command (0..1]
+  Scalar offset_filter_gain = Scalar(0.2);  ///< low-pass gain on measured − delayed command (0..1]
   Scalar abort_margin = Scalar(0.01);    ///< ZMP this far outside the support polygon counts as lost [m]
   int abort_cycles = 3;                  ///< ... for this many consecutive cycles
-  /// The estimate has diverged when, for abort_cycles cycles, a joint's estimate is this far from its delayed
-  /// command or from its (accepted) measurement [rad] ...
-  Scalar max_joint_deviation = Scalar(0.35);
-  Scalar max_rate_deviation = Scalar(4);  ///< ... or its rate this far from the commanded rate [rad/s] (Kalman)
-  /// No command moves a joint faster than this fraction of its velocity limit (URDF5, NAO_FACTS §2; 4.16 rad/s for
-  /// the roll joints and HipYawPitch, 6.40 rad/s for the leg pitch joints); the abort blend included. In (0, 100]:
-  /// above 1 the commands may be faster than the NAO's motors (for comparisons on the built-in plant only).
-  Scalar velocity_limit_scale = Scalar(1);
+  Scalar max_joint_deviation = Scalar(0.35);  ///< |measured − delayed command| beyond this: estimate diverged [rad]
   Scalar max_kick_foot_error = Scalar(0.01);  ///< kick foot this far from its demand (IK clamped): Unreachable [m]
   Scalar max_gyro_rate = Scalar(2.0);    ///< torso angular speed beyond this: falling [rad/s]
   Scalar abort_duration = Scalar(0.5);   ///< time to reach the safe stance after an abort [s]
@@ -155,9 +119,6 @@ struct KickTelemetry {
   Scalar support_margin = Scalar(0);          ///< signed distance of the estimated ZMP inside the polygon [m]
   Status ik_status = Status::Ok;
   Status balancer_status = Status::Ok;
-  Status estimator_status = Status::Ok;       ///< JointMotionEstimator::update() (Kalman estimate only)
-  int rate_limited_joints = 0;                ///< joints whose command was held to its velocity limit this cycle
-  Scalar estimate_deviation = Scalar(0);      ///< max |estimated − delayed commanded angle| [rad]
 };
 
 }  // namespace kickdyn

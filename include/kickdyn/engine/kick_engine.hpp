@@ -8,9 +8,8 @@
 /// HipYawPitch coordinate). Construction may throw std::invalid_argument; start() and update() are noexcept, allocate
 /// nothing and take bounded time (fixed iteration bounds, buffers sized at construction).
 ///
-/// Joint-motion estimate used for the ZMP (docs/engine.md): by default the Kalman JointMotionEstimator of Sect. 3.1
-/// (the support leg's filter takes the torso gyro); JointEstimateKind::DelayedCommand is the cheaper delayed command
-/// with backward differences and a low-pass offset. Every command is held to the joints' velocity limits.
+/// Joint-motion estimate used for the ZMP (docs/engine.md): the commanded angles delayed by the command delay, their
+/// velocity and acceleration by backward differences, plus a low-pass filtered offset measured − delayed command.
 #pragma once
 
 #include "kickdyn/config.hpp"
@@ -22,7 +21,6 @@
 #include "kickdyn/engine/engine_config.hpp"
 #include "kickdyn/engine/kick_strength.hpp"
 #include "kickdyn/engine/support_polygon.hpp"
-#include "kickdyn/estimation/joint_motion_estimator.hpp"
 #include "kickdyn/kick/foot_clearance.hpp"
 #include "kickdyn/kick/kick_foot_trajectory.hpp"
 #include "kickdyn/kinematics/com.hpp"
@@ -37,7 +35,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -63,8 +60,7 @@ class KickEngine {
         ik_(description_, model_, ikSettings(config)),
         preview_(previewParameters(config, dt_, Scalar(0.2))),
         lqr_(lqrParameters(config, dt_)),
-        derivatives_(model_),
-        estimator_(model_, estimatorConfig(config, model_, description_)) {
+        derivatives_(model_) {
     const Eigen::Index n = model_.numCoordinates();
     stance_ = VectorX::Zero(n);
     lower_ = VectorX::Zero(n);
@@ -141,18 +137,6 @@ class KickEngine {
     estimate_qd_ = VectorX::Zero(n);
     estimate_qdd_ = VectorX::Zero(n);
     resetToStance();
-    // Velocity limits (URDF5) as the largest step of a command per cycle.
-    max_step_ = VectorX::Zero(n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const JointDescription* joint = description_.findJoint(model_.coordinateName(i));
-      const double limit = joint != nullptr ? joint->velocity_limit : std::numeric_limits<double>::infinity();
-      max_step_(i) = config_.velocity_limit_scale * dt_ *
-                     static_cast<Scalar>(std::min(limit, static_cast<double>(std::numeric_limits<Scalar>::max())));
-    }
-    last_sent_ = stance_;
-    unmeasured_ = VectorX::Constant(n, std::numeric_limits<Scalar>::quiet_NaN());
-    unmeasured_gyro_ = Vector3::Constant(std::numeric_limits<Scalar>::quiet_NaN());
-    static_cast<void>(estimator_.reset(stance_));
   }
 
   // ---- configuration-time helpers -------------------------------------------------------------------------------
@@ -211,7 +195,7 @@ class KickEngine {
   }
 
   // ---- per-cycle ------------------------------------------------------------------------------------------------
-  /// One motion cycle. Returns Ok, SensorRejected (the bad values are not used, the estimate holds, commands valid),
+  /// One motion cycle. Returns Ok, SensorRejected (input ignored, the estimate holds, commands still valid),
   /// BalanceLost / Unreachable (sticky: the engine moves to the safe stance and stays aborted until the next
   /// start()). The commands are always finite and within the joint limits.
   Status update(const SensorInput<Scalar>& input, JointCommands<Scalar>& commands) noexcept {
@@ -221,7 +205,7 @@ class KickEngine {
     }
     const bool accepted = acceptable(input);
     estimate(input, accepted);
-    Status status = accepted && !estimator_rejected_ ? Status::Ok : Status::SensorRejected;
+    Status status = accepted ? Status::Ok : Status::SensorRejected;
 
     telemetry_.time = static_cast<Scalar>(cycle_) * dt_;
     if (phase_ == KickPhase::Abort) {
@@ -238,9 +222,7 @@ class KickEngine {
     }
     telemetry_.phase = phase_;
     command_ = command_.cwiseMax(lower_).cwiseMin(upper_);
-    limitRates();
     pushCommand(command_);
-    last_sent_ = command_;
     commands.angles = command_;
     ++cycle_;
     return status;
@@ -249,14 +231,6 @@ class KickEngine {
   // ---- state ----------------------------------------------------------------------------------------------------
   KickPhase phase() const noexcept { return phase_; }
   const KickTelemetry<Scalar>& telemetry() const noexcept { return telemetry_; }
-  /// The joint motion of the last update() whose ZMP the engine used: θ [rad], θ̇ [rad/s], θ̈ [rad/s²].
-  const VectorX& estimatedAngles() const noexcept { return estimate_q_; }
-  const VectorX& estimatedRates() const noexcept { return estimate_qd_; }
-  const VectorX& estimatedAccelerations() const noexcept { return estimate_qdd_; }
-  /// The Kalman estimator (runs every cycle with JointEstimateKind::Kalman).
-  const JointMotionEstimator<Scalar>& estimator() const noexcept { return estimator_; }
-  /// The largest command step per cycle of each joint: velocity_limit_scale · v_max · Δt [rad].
-  const VectorX& maxCommandStep() const noexcept { return max_step_; }
   const KickFootTrajectory<Scalar>& trajectory() const noexcept { return trajectory_; }
   const Model<Scalar>& model() const noexcept { return model_; }
   const RobotDescription& description() const noexcept { return description_; }
@@ -309,8 +283,6 @@ class KickEngine {
     else if (!(c.abort_margin >= Scalar(0))) problem = "abort_margin must be >= 0";
     else if (c.abort_cycles < 1) problem = "abort_cycles must be >= 1";
     else if (!positive(c.max_joint_deviation)) problem = "max_joint_deviation must be positive";
-    else if (!positive(c.max_rate_deviation)) problem = "max_rate_deviation must be positive";
-    else if (!(c.velocity_limit_scale > Scalar(0) && c.velocity_limit_scale <= Scalar(100))) problem = "velocity_limit_scale must be in (0, 100]";
     else if (!positive(c.max_gyro_rate)) problem = "max_gyro_rate must be positive";
     else if (!positive(c.abort_duration)) problem = "abort_duration must be positive";
     else if (!(c.sensor_limit_margin >= Scalar(0))) problem = "sensor_limit_margin must be >= 0";
@@ -333,29 +305,6 @@ class KickEngine {
     p.com_height = height;
     p.preview_steps = c.preview_steps;
     return p;
-  }
-  /// KickEngineConfig::estimator with the engine's cycle, delay, limits and support leg.
-  static JointMotionEstimatorConfig estimatorConfig(const KickEngineConfig<Scalar>& c, const Model<Scalar>& model,
-                                                    const RobotDescription& robot) {
-    JointMotionEstimatorConfig e = c.estimator;
-    const nao::Timing timing = nao::timing(c.version);
-    e.cycle_time = timing.motion_cycle;
-    // update() hands the estimator the command that reaches the joints now (from the engine's own buffer), so its
-    // commanded motion is the backward differences of the arriving commands: the motion of joints that move to each
-    // command in the cycle it arrives (the NAO's position control, the built-in plant). The estimator's central
-    // five-point stencils around a delayed command put the acceleration a cycle early; measured on the plant, the
-    // ZMP of the two definitions differs by up to 0.19 m during the kick.
-    e.command_delay_cycles = 0;
-    e.limit_margin = static_cast<double>(c.sensor_limit_margin);
-    e.support_leg = c.kick_foot == KickFoot::Right ? 0 : 1;
-    e.lower_limits.clear();
-    e.upper_limits.clear();
-    for (Eigen::Index i = 0; i < model.numCoordinates(); ++i) {
-      const JointDescription* joint = robot.findJoint(model.coordinateName(i));
-      e.lower_limits.push_back(joint != nullptr ? joint->lower : -static_cast<double>(EIGEN_PI));
-      e.upper_limits.push_back(joint != nullptr ? joint->upper : static_cast<double>(EIGEN_PI));
-    }
-    return e;
   }
   static ZmpLqrBalancerParameters<Scalar> lqrParameters(const KickEngineConfig<Scalar>& c, Scalar dt) {
     ZmpLqrBalancerParameters<Scalar> p = c.lqr;
@@ -528,7 +477,6 @@ class KickEngine {
     preview_.reset(stance_com_.template head<2>());
     lqr_.reset();
     outside_count_ = 0;
-    diverged_count_ = 0;
     abort_status_ = Status::Ok;
     telemetry_ = KickTelemetry<Scalar>();
     estimate_q_ = stance_;
@@ -559,36 +507,8 @@ class KickEngine {
     ring_.col(ring_head_) = q;
   }
 
-  /// Kalman (Wenk & Röfer 2014, Sect. 3.1): the JointMotionEstimator on the arriving command, the angles, the gyro;
-  /// the values it rejects leave their filters predicting. DelayedCommand: delayed command + filtered offset, rates
-  /// by backward differences of the delayed commands. Both set the divergence measures of the balance check.
+  /// Delayed command + filtered offset; rates by backward differences of the delayed commands.
   void estimate(const SensorInput<Scalar>& input, bool accepted) noexcept {
-    estimator_rejected_ = false;
-    residual_ = Scalar(0);
-    rate_deviation_ = Scalar(0);
-    if (config_.joint_estimate == JointEstimateKind::Kalman) {
-      const bool sized = input.joint_angles.size() == model_.numCoordinates();
-      const VectorX& measured = sized ? input.joint_angles : unmeasured_;
-      const int arriving = delay_ > 0 ? delay_ - 1 : 0;  // the command sent arriving + 1 cycles before this measurement
-      const Status status = estimator_.update(sent(arriving), measured, sized ? input.gyro : unmeasured_gyro_);
-      telemetry_.estimator_status = status;
-      estimator_rejected_ = status != Status::Ok;
-      estimate_q_ = estimator_.position();
-      estimate_qd_ = estimator_.velocity();
-      estimate_qdd_ = estimator_.acceleration();
-      deviation_ = (estimate_q_ - estimator_.commandedPosition()).cwiseAbs().maxCoeff();
-      rate_deviation_ = (estimate_qd_ - estimator_.commandedVelocity()).cwiseAbs().maxCoeff();
-      // How far the estimate is from the sensor values the estimator could use.
-      const Scalar margin = config_.sensor_limit_margin;
-      for (Eigen::Index c = 0; c < measured.size(); ++c) {
-        const Scalar value = measured(c);
-        if (std::isfinite(value) && value >= lower_(c) - margin && value <= upper_(c) + margin) {
-          residual_ = std::max(residual_, std::abs(value - estimate_q_(c)));
-        }
-      }
-      telemetry_.estimate_deviation = deviation_;
-      return;
-    }
     const int d = delay_ > 0 ? delay_ - 1 : 0;  // the command sent d+1 cycles before this measurement
     if (accepted) {
       offset_ += config_.offset_filter_gain * (input.joint_angles - sent(d) - offset_);
@@ -597,24 +517,6 @@ class KickEngine {
     estimate_qd_ = (sent(d) - sent(d + 1)) / dt_;
     estimate_qdd_ = (sent(d) - Scalar(2) * sent(d + 1) + sent(d + 2)) / (dt_ * dt_);
     deviation_ = accepted ? (input.joint_angles - sent(d)).cwiseAbs().maxCoeff() : Scalar(0);
-    telemetry_.estimate_deviation = deviation_;
-  }
-
-  /// Every joint at most v_max·Δt (velocity_limit_scale of its velocity limit) from its last command; counts the
-  /// joints held back.
-  void limitRates() noexcept {
-    int limited = 0;
-    for (Eigen::Index i = 0; i < command_.size(); ++i) {
-      const Scalar step = command_(i) - last_sent_(i);
-      if (step > max_step_(i)) {
-        command_(i) = last_sent_(i) + max_step_(i);
-        ++limited;
-      } else if (step < -max_step_(i)) {
-        command_(i) = last_sent_(i) - max_step_(i);
-        ++limited;
-      }
-    }
-    telemetry_.rate_limited_joints = limited;
   }
 
   Status controlStep(const Vector3& gyro) noexcept {
@@ -633,11 +535,7 @@ class KickEngine {
     telemetry_.estimated_zmp = zmp;
     telemetry_.support_margin = supportPolygon(phase_).signedDistance(zmp);
     outside_count_ = telemetry_.support_margin < -config_.abort_margin ? outside_count_ + 1 : 0;
-    // The estimate has diverged from the robot: far from the commands or from the sensors, for abort_cycles cycles.
-    const bool diverged = deviation_ > config_.max_joint_deviation || residual_ > config_.max_joint_deviation ||
-                          rate_deviation_ > config_.max_rate_deviation;
-    diverged_count_ = diverged ? diverged_count_ + 1 : 0;
-    if (outside_count_ >= config_.abort_cycles || diverged_count_ >= config_.abort_cycles ||
+    if (outside_count_ >= config_.abort_cycles || deviation_ > config_.max_joint_deviation ||
         gyro.norm() > config_.max_gyro_rate) {
       return Status::BalanceLost;
     }
@@ -708,23 +606,10 @@ class KickEngine {
       PluckerTransform<Scalar> sole;
       sole.translation = position;
       nao::LegAngles<Scalar> angles = nao::LegAngles<Scalar>::Zero();
-      const Status kick_leg = ik_.kickLeg().solve(linkPose(model_, workspace_, torso_link_).inverse() * sole,
-                                                  command_(kick_columns_[0]), angles);
-      if (kick_leg != Status::Ok && kick_leg != Status::Unreachable) {
-        telemetry_.ik_status = kick_leg;
-        return Status::Unreachable;
-      }
+      static_cast<void>(ik_.kickLeg().solve(linkPose(model_, workspace_, torso_link_).inverse() * sole,
+                                            command_(kick_columns_[0]), angles));
       for (std::size_t j = 1; j < 6; ++j) {
         command_(kick_columns_[j]) = angles(static_cast<Eigen::Index>(j));
-      }
-      // As for the COM IK above: a clamped kick leg is accepted while the kick foot stays within tolerance.
-      if (kick_leg == Status::Unreachable) {
-        telemetry_.ik_status = kick_leg;
-        computeForwardKinematics(model_, workspace_, command_);
-        const Scalar miss = (linkPose(model_, workspace_, kick_sole_link_).translation - position).norm();
-        if (!(miss <= config_.max_kick_foot_error)) {
-          return Status::Unreachable;
-        }
       }
     }
     if (!command_.allFinite()) {
@@ -787,7 +672,6 @@ class KickEngine {
   PreviewController<Scalar> preview_;
   ZmpLqrBalancer<Scalar> lqr_;
   ZmpOnlyDerivatives<Scalar> derivatives_;  // the LQR needs only the ZMP rows
-  JointMotionEstimator<Scalar> estimator_;
   SupportLegJointColumns columns_;
   KickFootTrajectory<Scalar> trajectory_;
   Polygon single_support_;
@@ -802,13 +686,7 @@ class KickEngine {
   Eigen::Index ring_head_ = 0;
   VectorX stance_, lower_, upper_, offset_, nominal_, command_, abort_from_;
   VectorX estimate_q_, estimate_qd_, estimate_qdd_;
-  Scalar deviation_ = Scalar(0);       // max |estimate − delayed command| (DelayedCommand: measured − delayed) [rad]
-  Scalar residual_ = Scalar(0);        // max |accepted measurement − estimate| [rad]
-  Scalar rate_deviation_ = Scalar(0);  // max |estimated − commanded rate| [rad/s]
-  bool estimator_rejected_ = false;
-  int diverged_count_ = 0;
-  VectorX max_step_, last_sent_, unmeasured_;
-  Vector3 unmeasured_gyro_ = Vector3::Zero();
+  Scalar deviation_ = Scalar(0);
   static constexpr int kReachSamples = 45;
   Scalar strike_shift_ = Scalar(0);
   int reach_failure_joint_ = -1;

@@ -37,10 +37,6 @@ struct KickRunSummary {
   bool contact = false;           ///< the foot reached the ball's contact position
   double settle_time = -1;        ///< after the kick phase: time until |true ZMP error| stays below 5 mm [s]
   long sensor_rejections = 0;
-  double max_estimate_zmp_error = 0;  ///< max |estimated − true ZMP| of the same instant, before any abort [m]
-  double rms_estimate_zmp_error = 0;  ///< RMS of the same [m]
-  long rate_limited_cycles = 0;       ///< cycles in which a command was held to a joint's velocity limit
-  int max_rate_limited_joints = 0;    ///< most joints held in one cycle
 };
 
 /// Time series of one run (one row per cycle, columns as `header`).
@@ -97,16 +93,12 @@ KickRunSummary<Scalar> runKick(KickEngine<Scalar>& engine, unsigned seed, KickRu
   double last_large_error_time = 0;
   const double kick_end = static_cast<double>(engine.shiftDuration() + engine.kickDuration());
   long abort_cycles = 0;
-  double estimate_squared_sum = 0;
   for (long k = 0; k < max_cycles; ++k) {
     plant.sense(input);
     if (tamper != nullptr) tamper(k, input);
-    const Vector2 sensed_zmp = plant.zmp();  // the true ZMP of the motion the sensors show
     const Status status = engine.update(input, commands);
     plant.step(commands);
     const KickTelemetry<Scalar>& tm = engine.telemetry();
-    if (tm.rate_limited_joints > 0) ++summary.rate_limited_cycles;
-    summary.max_rate_limited_joints = std::max(summary.max_rate_limited_joints, tm.rate_limited_joints);
     ++summary.cycles;
     if (status == Status::SensorRejected) ++summary.sensor_rejections;
     if (status == Status::BalanceLost || status == Status::Unreachable) {
@@ -120,9 +112,6 @@ KickRunSummary<Scalar> runKick(KickEngine<Scalar>& engine, unsigned seed, KickRu
       squared_error_sum += error * error;
       ++error_samples;
       summary.min_support_margin = std::min(summary.min_support_margin, static_cast<double>(tm.support_margin));
-      const double estimate_error = static_cast<double>((tm.estimated_zmp - sensed_zmp).norm());
-      summary.max_estimate_zmp_error = std::max(summary.max_estimate_zmp_error, estimate_error);
-      estimate_squared_sum += estimate_error * estimate_error;
       const Vector2 true_zmp = plant.zmp();
       const double true_error = static_cast<double>((true_zmp - tm.demanded_zmp).norm());
       summary.max_true_zmp_error = std::max(summary.max_true_zmp_error, true_error);
@@ -167,8 +156,6 @@ KickRunSummary<Scalar> runKick(KickEngine<Scalar>& engine, unsigned seed, KickRu
   }
   summary.duration = static_cast<double>(summary.cycles) * dt;
   summary.rms_zmp_error = error_samples > 0 ? std::sqrt(squared_error_sum / static_cast<double>(error_samples)) : 0.0;
-  summary.rms_estimate_zmp_error =
-      error_samples > 0 ? std::sqrt(estimate_squared_sum / static_cast<double>(error_samples)) : 0.0;
   summary.settle_time = std::max(0.0, last_large_error_time - kick_end);
   summary.ball_speed = static_cast<double>(engine.config().ball.ballSpeedFromFootSpeed(Scalar(summary.ball_contact_speed)));
   return summary;

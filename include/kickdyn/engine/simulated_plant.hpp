@@ -3,9 +3,6 @@
 /// after the command delay, the measured angles carry seeded Gaussian noise, the gyro is the torso's angular velocity
 /// from the resulting kinematics (plus noise). The feet stay where the model's root puts them (no tipping).
 ///
-/// The true motion: each joint moves to a command in the cycle it arrives, so its rate and acceleration are the
-/// backward differences of the arriving commands; the gyro is the torso's mean rate over the last cycle.
-///
 /// Frames and units as the engine's model (rooted at the support sole), SI units. step() is not real-time code (it
 /// computes forward kinematics and the ZMP of the true motion for the logs).
 #pragma once
@@ -19,7 +16,6 @@
 #include "kickdyn/spatial/transform.hpp"
 
 #include <cmath>
-#include <limits>
 #include <random>
 
 namespace kickdyn {
@@ -48,11 +44,6 @@ class SimulatedPlant {
     kick_position_ = linkPose(model_, workspace_, kick_).translation;
     kick_velocity_.setZero();
     delay_ = delay;
-    ZmpSettings<Scalar> settings;
-    GroundWrench<Scalar> wrench;
-    if (computeZmp(model_, workspace_, q_, qd_, qdd_, settings, wrench, zmp_) != Status::Ok) {
-      zmp_.setConstant(std::numeric_limits<Scalar>::quiet_NaN());
-    }
   }
 
   /// The sensor values of the current joint state.
@@ -91,9 +82,7 @@ class SimulatedPlant {
     }
   }
 
-  const VectorX& angles() const noexcept { return q_; }  ///< true θ [rad]
-  const VectorX& rates() const noexcept { return qd_; }  ///< true θ̇ [rad/s]
-  const VectorX& accelerations() const noexcept { return qdd_; }  ///< true θ̈ [rad/s²]
+  const VectorX& angles() const noexcept { return q_; }
   const Vector2& zmp() const noexcept { return zmp_; }  ///< ZMP of the true motion [m]
   const Vector3& kickFootPosition() const noexcept { return kick_position_; }
   const Vector3& kickFootVelocity() const noexcept { return kick_velocity_; }
