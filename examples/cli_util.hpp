@@ -27,4 +27,12 @@ inline int printRefusal(const std::string& status, const std::string& message) {
 
 inline bool gnuplotAvailable() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
+/// Runs a gnuplot script with its output discarded; says on stderr (as `program`) when gnuplot fails.
+inline void runGnuplot(const std::string& script, const std::string& program) {
+  const std::string command = "gnuplot '" + script + "' > /dev/null 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    std::cerr << program << ": gnuplot failed, no plots written\n";
+  }
+}
+
 }  // namespace kickdyn_examples

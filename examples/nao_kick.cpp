@@ -80,10 +80,7 @@ void plot(const std::string& dir, const std::string& balancer, const std::string
      << "plot '" << csv << "' using 14:15 with lines title 'demanded kick foot', '' using 17:18 with "
      << "lines title 'true kick foot'\n";
   gp.close();
-  const std::string command = "gnuplot '" + script + "' > /dev/null 2>&1";
-  if (std::system(command.c_str()) != 0) {
-    std::cerr << "nao_kick: gnuplot failed, no plots written\n";
-  }
+  kickdyn_examples::runGnuplot(script, "nao_kick");
 }
 
 }  // namespace

@@ -73,10 +73,7 @@ void plot(const std::string& dir) {
      << "plot '" << csv << "' every ::1 using 15:16 with lines title 'ball', '' every ::1 using 12:13 with lines "
      << "title 'kick foot'\n";
   gp.close();
-  const std::string command = "gnuplot '" + script + "' > /dev/null 2>&1";
-  if (std::system(command.c_str()) != 0) {
-    std::cerr << "nao_kick_sim: gnuplot failed, no plots written\n";
-  }
+  kickdyn_examples::runGnuplot(script, "nao_kick_sim");
 }
 
 }  // namespace
