@@ -73,6 +73,64 @@ TEMPLATE_TEST_CASE("difference filter equals the square-root Kalman filter", "[e
         1e-14 * p.cwiseAbs().maxCoeff());
 }
 
+namespace {
+
+/// One predict() of `filter` against the definition F P Fᵀ + Q with F, Q built densely.
+template <typename Filter>
+void checkPredictAgainstDenseModel(Filter& filter, double t, const Eigen::Vector3d& process) {
+  constexpr int kStates = Filter::kStates;
+  Eigen::Matrix3d block;
+  block << 1, t, t * t / 2, 0, 1, t, 0, 0, 1;
+  Eigen::Matrix<double, kStates, kStates> f = Eigen::Matrix<double, kStates, kStates>::Zero();
+  Eigen::Matrix<double, kStates, kStates> q = Eigen::Matrix<double, kStates, kStates>::Zero();
+  for (int j = 0; j < kStates / 3; ++j) {
+    f.template block<3, 3>(3 * j, 3 * j) = block;
+    q.template block<3, 3>(3 * j, 3 * j) = process.cwiseAbs2().asDiagonal();
+  }
+  const Eigen::Matrix<double, kStates, kStates> expected = f * filter.covariance() * f.transpose() + q;
+  const Eigen::Matrix<double, kStates, 1> expected_state = f * filter.state();
+  filter.predict();
+  CHECK((filter.covariance() - expected).cwiseAbs().maxCoeff() < 1e-14 * expected.cwiseAbs().maxCoeff());
+  CHECK((filter.state() - expected_state).cwiseAbs().maxCoeff() < 1e-14 * (1.0 + expected_state.norm()));
+  CHECK(filter.covariance() == filter.covariance().transpose());
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("difference filter: prediction is F P Fᵀ + Q, updates keep P symmetric positive definite",
+                   "[estimation]", float, double) {
+  using Scalar = TestType;
+  const double t = static_cast<double>(Scalar(0.012));
+  const Eigen::Vector3d process = Eigen::Vector3d(1e-4, 3e-3, 0.2).cast<Scalar>().template cast<double>();
+  const Eigen::Vector3d initial = Eigen::Vector3d(1e-3, 1e-2, 0.5).cast<Scalar>().template cast<double>();
+  DifferenceFilter<Scalar, 6> leg;
+  DifferenceFilter<Scalar, 1> joint;
+  leg.configure(Scalar(t), process.cast<Scalar>(), initial.cast<Scalar>());
+  joint.configure(Scalar(t), process.cast<Scalar>(), initial.cast<Scalar>());
+  std::mt19937 rng(17);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int k = 0; k < 400; ++k) {
+    checkPredictAgainstDenseModel(leg, t, process);
+    checkPredictAgainstDenseModel(joint, t, process);
+    // Angles with a very precise sensor (r down to 1e-14: s ≈ P_ii, the ill-conditioned case of P − u uᵀ / s)
+    // and dense gyro rows, one after another.
+    const Scalar r_angle = Scalar(k % 3 == 0 ? 1e-14 : 1e-6);
+    for (int j = 0; j < 6; ++j) {
+      REQUIRE(leg.updateAngle(j, static_cast<Scalar>(1e-3 * normal(rng)), r_angle) == Status::Ok);
+    }
+    REQUIRE(joint.updateAngle(0, static_cast<Scalar>(1e-3 * normal(rng)), r_angle) == Status::Ok);
+    for (int axis = 0; axis < 3; ++axis) {
+      Eigen::Matrix<double, 1, 18> h;
+      for (int i = 0; i < 18; ++i) h(i) = std::cos(0.7 * i + axis + 0.03 * k);
+      REQUIRE(leg.update(h, static_cast<Scalar>(1e-2 * normal(rng)), Scalar(2.5e-5)) == Status::Ok);
+    }
+    REQUIRE(leg.covariance() == leg.covariance().transpose());
+    REQUIRE(joint.covariance() == joint.covariance().transpose());
+    REQUIRE(leg.covariance().llt().info() == Eigen::Success);
+    REQUIRE(joint.covariance().llt().info() == Eigen::Success);
+  }
+}
+
 TEST_CASE("difference filter refuses bad measurements and keeps its state", "[estimation]") {
   DifferenceFilter<double, 2> filter;
   filter.predict();

@@ -10,10 +10,12 @@
 /// KalmanFilter (kalman_filter.hpp).
 ///
 /// Numerics: the covariance P is stored dense and symmetric in double whatever Scalar is (with Wenk's noise P spans
-/// 1e-12..3, far beyond float's 1/ε ≈ 1.7e7: a float P loses definiteness to rounding, see docs/estimation.md); the
-/// update is the Joseph form P⁺ = (I − k h)P(I − k h)ᵀ + r k kᵀ written as P − k uᵀ − u kᵀ + s k kᵀ with u = P hᵀ,
-/// s = h u + r, k = u / s (O(n²), a sum that stays symmetric, PSD for any k), and an update whose s or new diagonal
-/// is not positive and finite is refused with x and P unchanged. Units: rad, rad/s, rad/s², s. No allocation.
+/// 1e-12..3, far beyond float's 1/ε ≈ 1.7e7: a float P loses definiteness to rounding, see docs/estimation.md). The
+/// prediction applies F's two row and two column operations per joint in place (F P Fᵀ without a product). The
+/// scalar update with the optimal gain k = u / s, u = P hᵀ, s = h u + r, is P⁺ = P − u uᵀ / s (the Joseph form
+/// (I − k h)P(I − k h)ᵀ + r k kᵀ equals it for this k), applied in place as P − w wᵀ, w = u / √s, which keeps P
+/// exactly symmetric (no copy, no temporary matrix); an update whose s or new diagonal is not positive and finite is refused with x and P
+/// unchanged (checked before P is touched). Units: rad, rad/s, rad/s², s. No allocation.
 #pragma once
 
 #include "kickdyn/config.hpp"
@@ -56,20 +58,30 @@ class DifferenceFilter {
     }
   }
 
-  /// x ← F x, P ← F P Fᵀ + Q block by block (F is block diagonal; P's blocks (i, j) and (j, i) are transposes).
+  /// x ← F x, P ← F P Fᵀ + Q. F is block diagonal with F_j = 1 + T N + T²/2 N² (N the shift): F P is two row
+  /// operations per joint (row₀ += T row₁ + T²/2 row₂, then row₁ += T row₂), (F P) Fᵀ the same on the columns; the
+  /// lower triangle is then mirrored so that rounding leaves no asymmetry.
   // Wenk & Röfer 2014, Sect. 3.1 (constant-acceleration difference model)
   void predict() noexcept {
+    const Work t = f_(0, 1);
+    const Work half_t2 = f_(0, 2);
     for (int j = 0; j < kJoints; ++j) {
-      x_.template segment<3>(3 * j) = f_ * x_.template segment<3>(3 * j);
+      auto d = x_.template segment<3>(3 * j);
+      d(0) += t * d(1) + half_t2 * d(2);
+      d(1) += t * d(2);
     }
     for (int j = 0; j < kJoints; ++j) {
-      for (int i = j; i < kJoints; ++i) {
-        const Eigen::Matrix<Work, 3, 3> block = f_ * p_.template block<3, 3>(3 * i, 3 * j) * f_.transpose();
-        p_.template block<3, 3>(3 * i, 3 * j) = block;
-        if (i != j) {
-          p_.template block<3, 3>(3 * j, 3 * i) = block.transpose();
-        }
-      }
+      const int i = 3 * j;
+      p_.row(i) += t * p_.row(i + 1) + half_t2 * p_.row(i + 2);
+      p_.row(i + 1) += t * p_.row(i + 2);
+    }
+    for (int j = 0; j < kJoints; ++j) {
+      const int i = 3 * j;
+      p_.col(i) += t * p_.col(i + 1) + half_t2 * p_.col(i + 2);
+      p_.col(i + 1) += t * p_.col(i + 2);
+    }
+    mirrorLowerTriangle();
+    for (int j = 0; j < kJoints; ++j) {
       p_.template block<3, 3>(3 * j, 3 * j).diagonal() += q_;
     }
   }
@@ -84,7 +96,12 @@ class DifferenceFilter {
 
   /// A dense scalar measurement z = h·d + v, variance r (a gyro axis). Statuses as updateAngle().
   Status update(const Row& h, Scalar z, Scalar r) noexcept {
-    const State u = p_ * h.transpose();
+    State u = State::Zero();  // P hᵀ over h's non-zero entries (the gyro's rows have a third of them zero)
+    for (int i = 0; i < kStates; ++i) {
+      if (h(i) != 0.0) {
+        u += h(i) * p_.col(i);
+      }
+    }
     return apply(u, h.dot(u) + static_cast<Work>(r), static_cast<Work>(z) - h.dot(x_));
   }
 
@@ -94,22 +111,29 @@ class DifferenceFilter {
   const Covariance& covariance() const noexcept { return p_; }
 
  private:
-  // Joseph form with k = u / s, O(n²): P − k uᵀ − u kᵀ + s k kᵀ (Bucy & Joseph 1968).
+  // P − w wᵀ with w = u / √s, i.e. P − u uᵀ / s: the Joseph form for the optimal k (Bucy & Joseph 1968). w_i w_j
+  // and w_j w_i are the same product, so P stays exactly symmetric. P is finite on entry (every accepted update
+  // is), so with w finite the result is; only the diagonal can lose positivity to rounding, and it is checked before
+  // anything changes.
   Status apply(const State& u, Work s, Work innovation) noexcept {
     if (!(std::isfinite(s) && s > 0.0 && std::isfinite(innovation))) {
       return Status::SensorRejected;
     }
-    const State k = u / s;
-    Covariance next = p_;
-    next.noalias() -= k * u.transpose();
-    next.noalias() -= u * k.transpose();
-    next.noalias() += (s * k) * k.transpose();
-    if (!((next.diagonal().array() > 0.0).all() && next.allFinite())) {
+    const State w = u / std::sqrt(s);
+    if (!(w.allFinite() && (p_.diagonal().array() - w.array().square() > 0.0).all())) {
       return Status::SensorRejected;
     }
-    p_ = next;
-    x_ += k * innovation;
+    for (int j = 0; j < kStates; ++j) {
+      p_.col(j) -= w(j) * w;
+    }
+    x_ += u * (innovation / s);
     return Status::Ok;
+  }
+
+  void mirrorLowerTriangle() noexcept {
+    for (int j = 1; j < kStates; ++j) {
+      p_.row(j - 1).tail(kStates - j) = p_.col(j - 1).tail(kStates - j).transpose();
+    }
   }
 
   Eigen::Matrix<Work, 3, 3> f_ = Eigen::Matrix<Work, 3, 3>::Identity();

@@ -25,7 +25,7 @@
 #pragma once
 
 #include "kickdyn/config.hpp"
-#include "kickdyn/estimation/command_delay_buffer.hpp"
+#include "kickdyn/estimation/delayed_command_estimate.hpp"
 #include "kickdyn/estimation/kalman_filter.hpp"
 #include "kickdyn/estimation/support_leg_gyro_model.hpp"
 #include "kickdyn/model/model.hpp"
@@ -70,21 +70,34 @@ struct JointMotionEstimatorConfig {
 
 /// kLegCoordinates: joints per leg (6 for the NAO); kMaxDelay: largest command delay [cycles] (Wenk: 10).
 template <typename Scalar, int kLegCoordinates = 6, int kMaxDelay = 10>
-class JointMotionEstimator {
+class JointMotionEstimator
+    : public DelayedCommandEstimate<JointMotionEstimator<Scalar, kLegCoordinates, kMaxDelay>, Scalar, kMaxDelay> {
   static_assert(kMaxDelay >= 1, "the delay buffer must hold at least the two commands before the newest");
   static constexpr int kLegStates = 3 * kLegCoordinates;
+  using Base = DelayedCommandEstimate<JointMotionEstimator, Scalar, kMaxDelay>;
+  friend Base;
+  using Base::buffer_;
+  using Base::commanded_q_;
+  using Base::commanded_qd_;
+  using Base::commanded_qdd_;
+  using Base::cycle_time_;
+  using Base::gyro_used_;
+  using Base::q_;
+  using Base::qd_;
+  using Base::qdd_;
+  using Base::rejected_joints_;
 
  public:
-  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using VectorX = typename Base::VectorX;
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   using GyroJacobian = typename SupportLegGyroModel<Scalar, kLegCoordinates>::Jacobian;
 
   /// Throws std::invalid_argument naming the first bad value of `config`.
   JointMotionEstimator(const Model<Scalar>& model, const JointMotionEstimatorConfig& config)
-      : model_(model),
+      : Base(model.numCoordinates(), validated(model, config).command_delay_cycles, config.cycle_time),
+        model_(model),
         workspace_(model_),
-        config_(validated(model_, config)),
-        buffer_(model_.numCoordinates(), config.command_delay_cycles),
+        config_(config),
         gyro_models_{SupportLegGyroModel<Scalar, kLegCoordinates>(model_, config.legs[0].sole_link, config.imu_link,
                                                                   config.legs[0].joint_names),
                      SupportLegGyroModel<Scalar, kLegCoordinates>(model_, config.legs[1].sole_link, config.imu_link,
@@ -94,7 +107,6 @@ class JointMotionEstimator {
     upper_ = Eigen::Map<const Eigen::VectorXd>(config.upper_limits.data(), n).cast<Scalar>();
     margin_ = static_cast<Scalar>(config.limit_margin);
     gyro_range_ = static_cast<Scalar>(config.gyro_range);
-    cycle_time_ = static_cast<Scalar>(config.cycle_time);
     support_leg_ = config.support_leg;
 
     // Which filter owns each coordinate: leg slots first (a coordinate may be in both legs), else a joint filter.
@@ -141,12 +153,6 @@ class JointMotionEstimator {
     gyro_variance_ = static_cast<Scalar>(config.gyro_stddev * config.gyro_stddev);
     gyro_axes_ = config.gyro_axes;
 
-    commanded_q_ = VectorX::Zero(n);
-    commanded_qd_ = VectorX::Zero(n);
-    commanded_qdd_ = VectorX::Zero(n);
-    q_ = VectorX::Zero(n);
-    qd_ = VectorX::Zero(n);
-    qdd_ = VectorX::Zero(n);
     accepted_.assign(static_cast<std::size_t>(n), false);
     resetFilters();
   }
@@ -154,18 +160,6 @@ class JointMotionEstimator {
   /// The constructor's checks of `config` for `model` (std::invalid_argument naming the first bad value).
   static JointMotionEstimatorConfig validatedConfig(const Model<Scalar>& model, const JointMotionEstimatorConfig& config) {
     return validated(model, config);
-  }
-
-  /// Starts over as if `q` had been commanded, and reached, for ever (zero differences, initial covariances).
-  Status reset(const Eigen::Ref<const VectorX>& q) noexcept {
-    const Status status = buffer_.reset(q);
-    if (status != Status::Ok) {
-      return status;
-    }
-    resetFilters();
-    computeCommandedMotion();
-    composeEstimate();
-    return Status::Ok;
   }
 
   /// One motion cycle: `command` is this cycle's target angles, `measured` the joint-angle sensors, `gyro` the
@@ -176,19 +170,11 @@ class JointMotionEstimator {
   // Wenk & Röfer 2014, Sect. 3.1; Belanger 1992
   Status update(const Eigen::Ref<const VectorX>& command, const Eigen::Ref<const VectorX>& measured,
                 const Eigen::Ref<const Vector3>& gyro) noexcept {
+    const Status begun = this->beginCycle(command, measured);
+    if (begun != Status::Ok) {
+      return begun;
+    }
     const Eigen::Index n = model_.numCoordinates();
-    if (command.size() != n || measured.size() != n) {
-      return Status::DimensionMismatch;
-    }
-    if (!allFinite(command)) {
-      return Status::InvalidInput;
-    }
-    if (!buffer_.initialized()) {
-      resetFilters();
-    }
-    buffer_.push(command);
-    computeCommandedMotion();
-
     rejected_joints_ = 0;
     for (Eigen::Index c = 0; c < n; ++c) {
       const Scalar value = measured(c);
@@ -249,18 +235,7 @@ class JointMotionEstimator {
   }
   int commandDelay() const noexcept { return buffer_.delay(); }
 
-  /// Estimated θ [rad], θ̇ [rad/s], θ̈ [rad/s²] per coordinate.
-  const VectorX& position() const noexcept { return q_; }
-  const VectorX& velocity() const noexcept { return qd_; }
-  const VectorX& acceleration() const noexcept { return qdd_; }
-  /// The delayed command and its numerical derivatives, the base of the estimate.
-  const VectorX& commandedPosition() const noexcept { return commanded_q_; }
-  const VectorX& commandedVelocity() const noexcept { return commanded_qd_; }
-  const VectorX& commandedAcceleration() const noexcept { return commanded_qdd_; }
-
-  /// Joint-angle sensors not used in the last update(); whether its gyro value was used.
-  int rejectedJointCount() const noexcept { return rejected_joints_; }
-  bool gyroUsed() const noexcept { return gyro_used_; }
+  /// position() … commandedAcceleration(), rejectedJointCount(), gyroUsed(), reset(): DelayedCommandEstimate.
 
   const Model<Scalar>& model() const noexcept { return model_; }
   const JointMotionEstimatorConfig& config() const noexcept { return config_; }
@@ -337,11 +312,6 @@ class JointMotionEstimator {
     }
   }
 
-  // Central differences around the command that reaches the joints now (command_delay_buffer.hpp).
-  void computeCommandedMotion() noexcept {
-    commandedMotion(buffer_, cycle_time_, commanded_q_, commanded_qd_, commanded_qdd_);
-  }
-
   // True if the gyro was used (it is never used for a non-finite or out-of-range value). An extended-filter
   // update: ω = imu_J_leg(θ) θ̇ linearised at the estimate (θ̂, θ̂̇) in both the angles and the rates,
   //   ω_gyro − J θ̇_c + D Δθ̂ = D Δθ + J Δθ̇ + v,  J = imu_J_leg(θ̂),  D = ∂ω/∂θ at θ̂̇.
@@ -408,7 +378,6 @@ class JointMotionEstimator {
   Model<Scalar> model_;
   Workspace<Scalar> workspace_;
   JointMotionEstimatorConfig config_;
-  CommandDelayBuffer<Scalar, kMaxDelay + 2> buffer_;  // two commands beyond the delayed one for the stencils
   std::array<SupportLegGyroModel<Scalar, kLegCoordinates>, 2> gyro_models_;
   std::array<KalmanFilter<Scalar, kLegStates>, 2> leg_filters_;
   std::vector<KalmanFilter<Scalar, 3>, Eigen::aligned_allocator<KalmanFilter<Scalar, 3>>> joint_filters_;
@@ -434,17 +403,7 @@ class JointMotionEstimator {
   VectorX upper_;
   Scalar margin_ = Scalar(0);
   Scalar gyro_range_ = Scalar(0);
-  Scalar cycle_time_ = Scalar(0);
   int support_leg_ = 0;
-  int rejected_joints_ = 0;
-  bool gyro_used_ = false;
-
-  VectorX commanded_q_;
-  VectorX commanded_qd_;
-  VectorX commanded_qdd_;
-  VectorX q_;
-  VectorX qd_;
-  VectorX qdd_;
 };
 
 }  // namespace kickdyn

@@ -86,6 +86,9 @@ class SupportLegGyroModel {
         throw std::invalid_argument(where + "joint '" + model.body(b).joint_name +
                                     "' on the path is missing from the leg's joint names");
       }
+      if (above_imu[static_cast<std::size_t>(b)] || above_sole[static_cast<std::size_t>(b)]) {
+        posed_bodies_.push_back(b);  // ascending: each body's parent is the root or listed before it
+      }
     }
   }
 
@@ -111,11 +114,12 @@ class SupportLegGyroModel {
   Eigen::Index imuLink() const noexcept { return imu_link_; }
 
   /// imu_J_leg at the joint angles q (all coordinates of the model, rad): ω_imu = imu_J_leg · θ̇_leg [rad/s] in
-  /// the IMU frame. Runs the forward kinematics (poses) of `workspace`. InvalidInput/DimensionMismatch for bad q.
+  /// the IMU frame. Runs the poses of `workspace` for the bodies between the root and the two links only
+  /// (computeChainPoses: the other bodies' poses are left as they were). InvalidInput/DimensionMismatch for bad q.
   // Wenk & Röfer 2014, Sect. 3.1 (the gyro as a measurement of the support leg's joint rates)
   Status compute(const Model<Scalar>& model, Workspace<Scalar>& workspace,
                  const Eigen::Ref<const typename Model<Scalar>::VectorX>& q, Jacobian& imu_J_leg) const noexcept {
-    const Status status = computeForwardKinematics(model, workspace, q);
+    const Status status = computeChainPoses(model, workspace, q, posed_bodies_);
     if (status != Status::Ok) {
       return status;
     }
@@ -155,6 +159,7 @@ class SupportLegGyroModel {
   std::array<Eigen::Index, static_cast<std::size_t>(kLegCoordinates)> coordinates_{};
   std::array<Scalar, static_cast<std::size_t>(kLegCoordinates)> column_scale_{};
   std::array<int, static_cast<std::size_t>(kLegCoordinates)> path_key_{};  // smaller = nearer the sole
+  std::vector<Eigen::Index> posed_bodies_;  // the root's descendants on the way to the sole or the IMU link
 };
 
 }  // namespace kickdyn

@@ -19,7 +19,7 @@
 #pragma once
 
 #include "kickdyn/config.hpp"
-#include "kickdyn/estimation/command_delay_buffer.hpp"
+#include "kickdyn/estimation/delayed_command_estimate.hpp"
 #include "kickdyn/estimation/difference_filter.hpp"
 #include "kickdyn/estimation/joint_motion_estimator.hpp"
 #include "kickdyn/estimation/support_leg_gyro_model.hpp"
@@ -34,19 +34,33 @@
 namespace kickdyn {
 
 template <typename Scalar, int kLegCoordinates = 6, int kMaxDelay = 10>
-class SupportLegJointMotionEstimator {
+class SupportLegJointMotionEstimator
+    : public DelayedCommandEstimate<SupportLegJointMotionEstimator<Scalar, kLegCoordinates, kMaxDelay>, Scalar,
+                                    kMaxDelay> {
+  using Base = DelayedCommandEstimate<SupportLegJointMotionEstimator, Scalar, kMaxDelay>;
+  friend Base;
+  using Base::commanded_q_;
+  using Base::commanded_qd_;
+  using Base::commanded_qdd_;
+  using Base::cycle_time_;
+  using Base::gyro_used_;
+  using Base::q_;
+  using Base::qd_;
+  using Base::qdd_;
+  using Base::rejected_joints_;
+
  public:
-  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using VectorX = typename Base::VectorX;
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   using LegFilter = DifferenceFilter<Scalar, kLegCoordinates>;
   using JointFilter = DifferenceFilter<Scalar, 1>;
 
   /// Throws std::invalid_argument naming the first bad value of `config` (the checks of JointMotionEstimator).
   SupportLegJointMotionEstimator(const Model<Scalar>& model, const JointMotionEstimatorConfig& config)
-      : model_(model),
+      : Base(model.numCoordinates(), checked(model, config).command_delay_cycles, config.cycle_time),
+        model_(model),
         workspace_(model_),
-        config_(checked(model_, config)),
-        buffer_(model_.numCoordinates(), config.command_delay_cycles),
+        config_(config),
         gyro_model_(model_, config.legs[static_cast<std::size_t>(config.support_leg)].sole_link, config.imu_link,
                     config.legs[static_cast<std::size_t>(config.support_leg)].joint_names) {
     const Eigen::Index n = model_.numCoordinates();
@@ -54,7 +68,6 @@ class SupportLegJointMotionEstimator {
     upper_ = Eigen::Map<const Eigen::VectorXd>(config.upper_limits.data(), n).cast<Scalar>();
     margin_ = static_cast<Scalar>(config.limit_margin);
     gyro_range_ = static_cast<Scalar>(config.gyro_range);
-    cycle_time_ = static_cast<Scalar>(config.cycle_time);
     angle_variance_ = static_cast<Scalar>(config.measurement_variance);
     gyro_variance_ = static_cast<Scalar>(config.gyro_stddev * config.gyro_stddev);
     const Vector3 process(static_cast<Scalar>(config.position_stddev), static_cast<Scalar>(config.velocity_stddev),
@@ -75,24 +88,6 @@ class SupportLegJointMotionEstimator {
         joint_filters_.back().configure(cycle_time_, process, initial);
       }
     }
-    commanded_q_ = VectorX::Zero(n);
-    commanded_qd_ = VectorX::Zero(n);
-    commanded_qdd_ = VectorX::Zero(n);
-    q_ = VectorX::Zero(n);
-    qd_ = VectorX::Zero(n);
-    qdd_ = VectorX::Zero(n);
-  }
-
-  /// Starts over as if `q` had been commanded, and reached, for ever (zero differences, initial covariances).
-  Status reset(const Eigen::Ref<const VectorX>& q) noexcept {
-    const Status status = buffer_.reset(q);
-    if (status != Status::Ok) {
-      return status;
-    }
-    resetFilters();
-    commandedMotion(buffer_, cycle_time_, commanded_q_, commanded_qd_, commanded_qdd_);
-    composeEstimate();
-    return Status::Ok;
   }
 
   /// One motion cycle: `command` this cycle's target angles, `measured` the joint-angle sensors, `gyro` the IMU
@@ -102,19 +97,11 @@ class SupportLegJointMotionEstimator {
   // Wenk & Röfer 2014, Sect. 3.1; Belanger 1992
   Status update(const Eigen::Ref<const VectorX>& command, const Eigen::Ref<const VectorX>& measured,
                 const Eigen::Ref<const Vector3>& gyro) noexcept {
+    const Status begun = this->beginCycle(command, measured);
+    if (begun != Status::Ok) {
+      return begun;
+    }
     const Eigen::Index n = model_.numCoordinates();
-    if (command.size() != n || measured.size() != n) {
-      return Status::DimensionMismatch;
-    }
-    if (!allFinite(command)) {
-      return Status::InvalidInput;
-    }
-    if (!buffer_.initialized()) {
-      resetFilters();
-    }
-    buffer_.push(command);
-    commandedMotion(buffer_, cycle_time_, commanded_q_, commanded_qd_, commanded_qdd_);
-
     rejected_joints_ = 0;
     bool all_used = true;
     leg_filter_.predict();
@@ -140,16 +127,7 @@ class SupportLegJointMotionEstimator {
     return all_used && rejected_joints_ == 0 && gyro_used_ ? Status::Ok : Status::SensorRejected;
   }
 
-  /// Estimated θ [rad], θ̇ [rad/s], θ̈ [rad/s²] per coordinate.
-  const VectorX& position() const noexcept { return q_; }
-  const VectorX& velocity() const noexcept { return qd_; }
-  const VectorX& acceleration() const noexcept { return qdd_; }
-  /// The delayed command and its numerical derivatives, the base of the estimate.
-  const VectorX& commandedPosition() const noexcept { return commanded_q_; }
-  const VectorX& commandedVelocity() const noexcept { return commanded_qd_; }
-  const VectorX& commandedAcceleration() const noexcept { return commanded_qdd_; }
-  int rejectedJointCount() const noexcept { return rejected_joints_; }
-  bool gyroUsed() const noexcept { return gyro_used_; }
+  /// position() … commandedAcceleration(), rejectedJointCount(), gyroUsed(), reset(): DelayedCommandEstimate.
   const JointMotionEstimatorConfig& config() const noexcept { return config_; }
   const SupportLegGyroModel<Scalar, kLegCoordinates>& gyroModel() const noexcept { return gyro_model_; }
   /// The support leg's filter: (Δθ_i, Δθ̇_i, Δθ̈_i) of leg joint i at rows 3i..3i+2.
@@ -218,7 +196,6 @@ class SupportLegJointMotionEstimator {
   Model<Scalar> model_;
   Workspace<Scalar> workspace_;
   JointMotionEstimatorConfig config_;
-  CommandDelayBuffer<Scalar, kMaxDelay + 2> buffer_;  // two commands beyond the delayed one for the stencils
   SupportLegGyroModel<Scalar, kLegCoordinates> gyro_model_;
   LegFilter leg_filter_;
   std::vector<JointFilter, Eigen::aligned_allocator<JointFilter>> joint_filters_;
@@ -227,13 +204,8 @@ class SupportLegJointMotionEstimator {
   VectorX lower_, upper_;
   Scalar margin_ = Scalar(0);
   Scalar gyro_range_ = Scalar(0);
-  Scalar cycle_time_ = Scalar(0);
   Scalar angle_variance_ = Scalar(0);
   Scalar gyro_variance_ = Scalar(0);
-  int rejected_joints_ = 0;
-  bool gyro_used_ = false;
-  VectorX commanded_q_, commanded_qd_, commanded_qdd_;
-  VectorX q_, qd_, qdd_;
 };
 
 }  // namespace kickdyn

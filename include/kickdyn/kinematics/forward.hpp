@@ -16,6 +16,8 @@
 #include "kickdyn/spatial/transform.hpp"
 #include "kickdyn/status.hpp"
 
+#include <vector>
+
 /// Inline every call inside a hot pass (GCC, Clang): at -O2 their inliner otherwise leaves Eigen's small fixed-size
 /// kernels as calls, which costs more than the arithmetic.
 #if defined(__GNUC__) || defined(__clang__)
@@ -59,6 +61,37 @@ Status checkMotion(const Model<Scalar>& model, const ConstVectorRef<Scalar>& q, 
   return probe == Scalar(0) ? Status::Ok : Status::InvalidInput;
 }
 
+/// The pose of body i from its parent's (already computed) pose; returns the joint frame's axes sole_R_joint.
+template <typename Scalar>
+inline Eigen::Matrix<Scalar, 3, 3> bodyPose(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+                                            const ConstVectorRef<Scalar>& q, Eigen::Index i) noexcept {
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  const JointBody<Scalar>& body = model.body(i);
+  const BodyState<Scalar>& parent = workspace.bodies[static_cast<std::size_t>(body.parent)];
+  BodyState<Scalar>& state = workspace.bodies[static_cast<std::size_t>(i)];
+
+  const Scalar theta = body.multiplier * q(body.coordinate) + body.offset;
+  Matrix3 sole_R_joint;
+  if (body.is_signed_permutation) {
+    sole_R_joint.col(0) = body.permutation_sign[0] * parent.sole_R_body.col(body.permutation[0]);
+    sole_R_joint.col(1) = body.permutation_sign[1] * parent.sole_R_body.col(body.permutation[1]);
+    sole_R_joint.col(2) = body.permutation_sign[2] * parent.sole_R_body.col(body.permutation[2]);
+  } else {
+    sole_R_joint = parent.sole_R_body.lazyProduct(body.parent_R_joint);
+  }
+  Scalar s;
+  Scalar c;
+  sinCos(theta, s, c);
+  state.sole_R_body.col(0) = c * sole_R_joint.col(0) + s * sole_R_joint.col(1);
+  state.sole_R_body.col(1) = c * sole_R_joint.col(1) - s * sole_R_joint.col(0);
+  state.sole_R_body.col(2) = sole_R_joint.col(2);
+  state.sole_p_body = parent.sole_p_body;
+  if (!body.at_parent_origin) {
+    state.sole_p_body += parent.sole_R_body * body.parent_p_joint;
+  }
+  return sole_R_joint;
+}
+
 /// One pass from the root to the leaves. v_0 = 0, a_0 = base_acceleration (0 for kinematics);
 /// v_i = v_λ + S_i θ̇_i, a_i = a_λ + S_i θ̈_i + (v_i × S_i) θ̇_i.
 // Featherstone 2008, Table 5.1 (RNEA forward pass), in root coordinates
@@ -68,7 +101,6 @@ KICKDYN_FLATTEN void forwardPass(const Model<Scalar>& model, Workspace<Scalar>& 
                                 const ConstVectorRef<Scalar>& qdd,
                                 const MotionVector<Scalar>& base_acceleration) noexcept {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
   constexpr bool kMotion = kLevel != PassLevel::Poses;
 
   auto& root = workspace.bodies[0];
@@ -80,32 +112,11 @@ KICKDYN_FLATTEN void forwardPass(const Model<Scalar>& model, Workspace<Scalar>& 
 
   const Eigen::Index count = model.numBodies();
   for (Eigen::Index i = 1; i < count; ++i) {
-    const JointBody<Scalar>& body = model.body(i);
-    const BodyState<Scalar>& parent = workspace.bodies[static_cast<std::size_t>(body.parent)];
-    BodyState<Scalar>& state = workspace.bodies[static_cast<std::size_t>(i)];
-
-    const Scalar theta = body.multiplier * q(body.coordinate) + body.offset;
-    Matrix3 sole_R_joint;
-    if (body.is_signed_permutation) {
-      sole_R_joint.col(0) = body.permutation_sign[0] * parent.sole_R_body.col(body.permutation[0]);
-      sole_R_joint.col(1) = body.permutation_sign[1] * parent.sole_R_body.col(body.permutation[1]);
-      sole_R_joint.col(2) = body.permutation_sign[2] * parent.sole_R_body.col(body.permutation[2]);
-    } else {
-      sole_R_joint = parent.sole_R_body.lazyProduct(body.parent_R_joint);
-    }
-    Scalar s;
-    Scalar c;
-    sinCos(theta, s, c);
-    state.sole_R_body.col(0) = c * sole_R_joint.col(0) + s * sole_R_joint.col(1);
-    state.sole_R_body.col(1) = c * sole_R_joint.col(1) - s * sole_R_joint.col(0);
-    state.sole_R_body.col(2) = sole_R_joint.col(2);
-    state.sole_p_body = parent.sole_p_body;
-    if (!body.at_parent_origin) {
-      state.sole_p_body += parent.sole_R_body * body.parent_p_joint;
-    }
-    if constexpr (!kMotion) {
-      continue;
-    } else {
+    const Eigen::Matrix<Scalar, 3, 3> sole_R_joint = bodyPose(model, workspace, q, i);
+    if constexpr (kMotion) {
+      const JointBody<Scalar>& body = model.body(i);
+      const BodyState<Scalar>& parent = workspace.bodies[static_cast<std::size_t>(body.parent)];
+      BodyState<Scalar>& state = workspace.bodies[static_cast<std::size_t>(i)];
       const Scalar theta_dot = body.multiplier * qd(body.coordinate);
       const Scalar theta_ddot = body.multiplier * qdd(body.coordinate);
       const Vector3 axis = sole_R_joint.col(2);
@@ -130,6 +141,36 @@ Status computeForwardKinematics(const Model<Scalar>& model, Workspace<Scalar>& w
   }
   detail::forwardPass<detail::PassLevel::Poses, Scalar>(model, workspace, q, q, q, MotionVector<Scalar>::Zero());
   return Status::Ok;
+}
+
+/// Poses of the listed bodies only, for the angles q: `bodies` in ascending order, each body's parent the root,
+/// listed before it or posed for the same q before the call (e.g. the chain from the root to one body,
+/// chainToRoot(), then the other bodies). The other bodies keep their poses; a link pose is valid only for a posed
+/// body. For the parts of a cycle that need one chain, not the whole tree.
+template <typename Scalar>
+KICKDYN_FLATTEN Status computeChainPoses(const Model<Scalar>& model, Workspace<Scalar>& workspace,
+                                         const detail::ConstVectorRef<Scalar>& q,
+                                         const std::vector<Eigen::Index>& bodies) noexcept {
+  const Status status = detail::checkCoordinates(model, q);
+  if (status != Status::Ok) {
+    return status;
+  }
+  workspace.bodies[0].sole_R_body.setIdentity();
+  workspace.bodies[0].sole_p_body.setZero();
+  for (const Eigen::Index i : bodies) {
+    static_cast<void>(detail::bodyPose(model, workspace, q, i));
+  }
+  return Status::Ok;
+}
+
+/// The bodies from the root (excluded) to `body` (included), in ascending order: the list computeChainPoses() takes.
+template <typename Scalar>
+std::vector<Eigen::Index> chainToRoot(const Model<Scalar>& model, Eigen::Index body) {
+  std::vector<Eigen::Index> chain;
+  for (; body > 0; body = model.body(body).parent) {
+    chain.insert(chain.begin(), body);
+  }
+  return chain;
 }
 
 /// Poses, spatial velocities and spatial accelerations of every body for (q, q̇, q̈).
