@@ -4,7 +4,7 @@
 # 7 cm to the right straight forward with the right foot, balanced by the preview controller (and, for the paper's
 # Fig. 4, the same kick with the LQR balancer). Prints the JSON summary on stdout; CSVs and, with gnuplot, the
 # plots go to out/nao_kick/.
-# Any arguments replace the default options, e.g. ./scripts/demo.sh --balancer lqr --foot left --direction 25 --ball 0.13,-0.08
+# Any arguments replace the default options, e.g. ./scripts/demo.sh --balancer lqr --foot left --direction 25 --ball 0.15,-0.08
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash scripts/install-deps.sh

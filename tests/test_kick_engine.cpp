@@ -3,7 +3,7 @@
 // demanded speed, the abort path, bad sensor input, the ball model and the support polygon.
 //
 // Runtime: each kick is about 250-300 cycles of a full multibody COM IK + ZMP; the grid below (2 balancers × 2 feet ×
-// 13 balls over 4 directions, of which 32 kicks run, double) runs in well under a minute in Release. float is
+// the balls of 4 directions, double) runs in well under a minute in Release. float is
 // exercised on one kick per balancer.
 #include <catch2/catch.hpp>
 
@@ -63,7 +63,7 @@ constexpr std::array<double, 2> kDefaultBall = {0.15, -0.09};
 bool cleanRefusal(Status status) {
   return status == Status::BallOutOfReach || status == Status::DirectionIntoSupportLeg ||
          status == Status::NoFeasibleSpeed || status == Status::Unreachable || status == Status::DurationTooShort ||
-         status == Status::FeetCollide;
+         status == Status::FeetCollide || status == Status::BallOverlapsFoot;
 }
 
 /// Every property the issue asks of a completed kick, on the built-in plant.
@@ -97,25 +97,25 @@ struct DirectionCase {
 };
 
 // Measured with start() and runKick (docs/engine.md, "Directions"), x 0.05–0.23 m, y −0.17 to −0.04 m in 1 cm
-// steps:
+// steps. A 100 mm ball centred at x < 0.1499 m in front of the resting kick foot overlaps it (BallOverlapsFoot), so
+// every grid ball is at x ≥ 0.15 m:
 // - 0°: the kick line must keep the support-leg margin (85 mm beside the support sole origin), i.e. the ball at
 //   y ≤ −0.077 m; x = 0.17 m is beyond the reach disc (BallOutOfReach), y ≤ −0.11 m needs a stretched knee or an
-//   ankle roll beyond its limit (Unreachable).
+//   ankle roll beyond its limit (Unreachable). (0.155, −0.095) and (0.165, −0.095) complete but pass the ball
+//   3.4 / 4.2 % off the curve's speed (seed 7, > kSpeedTolerance).
 // - 25° inward: only y = −0.08 m works: the wind-up (outwards along −d) must stay inside the kick ankle's roll
-//   limit, the follow-through (inwards) beside the support foot. x 0.11–0.17 m start and complete; of those,
-//   (0.14, −0.08) and (0.16, −0.08) pass the ball 3.1–3.2 % slower than the curve (seed 7, > kSpeedTolerance) and
-//   (0.17, −0.08) keeps the LQR's true ZMP only 5.9 mm inside; (0.10, −0.08) starts its curve ahead of the contact
-//   line (no contact). The grid keeps the four with margin.
+//   limit, the follow-through (inwards) beside the support foot (y = −0.085: Unreachable, −0.075:
+//   DirectionIntoSupportLeg). x 0.15–0.17 m start and complete; (0.16, −0.08) passes the ball 3.1 % slower than the
+//   curve (seed 7, > kSpeedTolerance), (0.17, −0.08) keeps the LQR's true ZMP 6.3 mm inside.
 // - 50°, 80° inward: no ball starts (the ball segment's 61–79 mm sideways run does not fit between the support
-//   foot and the ankle-roll limit; FeetCollide, Unreachable or BallOutOfReach). The balls below came closest
-//   ((0.12, −0.08) at 50°: 4 mm between the soles; (0.13–0.15, −0.08): the ankle roll in the wind-up); they must be
-//   refused cleanly, and any that starts must complete.
+//   foot and the ankle-roll limit; Unreachable or BallOutOfReach). The balls below came closest ((0.15, −0.08) at
+//   50°: the ankle roll in the wind-up); they must be refused cleanly, and any that starts must complete.
 const std::vector<DirectionCase>& directionCases() {
   static const std::vector<DirectionCase> cases = {
-      {0.0, {{0.15, -0.09}, {0.13, -0.10}, {0.15, -0.10}, {0.13, -0.09}}, 4},
-      {25.0, {{0.11, -0.08}, {0.12, -0.08}, {0.13, -0.08}, {0.15, -0.08}}, 4},
-      {50.0, {{0.12, -0.08}, {0.13, -0.08}, {0.15, -0.08}}, 0},
-      {80.0, {{0.09, -0.08}, {0.11, -0.08}}, 0},
+      {0.0, {{0.15, -0.09}, {0.16, -0.10}, {0.15, -0.10}, {0.16, -0.09}}, 4},
+      {25.0, {{0.15, -0.08}, {0.155, -0.08}, {0.165, -0.08}, {0.17, -0.08}}, 4},
+      {50.0, {{0.15, -0.08}, {0.16, -0.08}, {0.15, -0.10}}, 0},
+      {80.0, {{0.15, -0.08}, {0.15, -0.10}}, 0},
   };
   return cases;
 }
@@ -249,6 +249,61 @@ TEST_CASE("kick engine: the kick foot never passes through the support foot", "[
     CHECK(engine.footClearance().distance >= 0.005);
     CHECK(engine.footClearance().distance <= brute + 1e-9);
     CHECK(engine.footClearance().distance >= brute - 0.0005 - 1e-9);
+  }
+}
+
+TEST_CASE("kick engine: a ball on the resting kick foot or the support foot is refused", "[engine]") {
+  // Independent: both sole outlines (the kick sole at its start pose) sampled every 0.2 mm, winding number for a
+  // centre inside; the ball's disc overlaps a sole when its centre is inside or nearer than radius + margin.
+  for (const KickFoot foot : {KickFoot::Right, KickFoot::Left}) {
+    CAPTURE(foot == KickFoot::Left ? "left" : "right");
+    KickEngine<double> engine(configFor<double>(BalancerKind::Preview, foot));
+    const double radius = 0.5 * engine.config().ball.ball_diameter;
+    const double margin = engine.config().ball_foot_clearance;
+    const auto kick_side = foot == KickFoot::Right ? kickdyn::nao::Side::Right : kickdyn::nao::Side::Left;
+    const auto support_side = foot == KickFoot::Right ? kickdyn::nao::Side::Left : kickdyn::nao::Side::Right;
+    const Eigen::Vector2d kick_origin = engine.config().geometry.forFoot(foot).start.head<2>();
+    auto clearance = [&](const Eigen::Vector2d& centre, kickdyn::nao::Side side, const Eigen::Vector2d& origin) {
+      const auto outline = kickdyn::nao::soleOutline<double>(side);
+      double nearest = std::numeric_limits<double>::infinity();
+      double angle = 0;
+      for (std::size_t i = 0; i < outline.size(); ++i) {
+        const Eigen::Vector2d p = outline[i] + origin;
+        const Eigen::Vector2d q = outline[(i + 1) % outline.size()] + origin;
+        const int steps = static_cast<int>(std::ceil((q - p).norm() / 0.0002));
+        for (int k = 0; k < steps; ++k) nearest = std::min(nearest, (p + (q - p) * (k / double(steps)) - centre).norm());
+        const Eigen::Vector2d u = p - centre, v = q - centre;
+        angle += std::atan2(u.x() * v.y() - u.y() * v.x(), u.dot(v));
+      }
+      return std::abs(angle) > 3.14159 ? -nearest - radius : nearest - radius;
+    };
+    const double mirror = foot == KickFoot::Left ? -1.0 : 1.0;
+    int refused = 0, accepted = 0;
+    for (double x = -0.06; x <= 0.2001; x += 0.01) {
+      for (double y = -0.2; y <= 0.1001; y += 0.01) {
+        const Eigen::Vector2d ball(x, mirror * y);
+        const double brute = std::min(clearance(ball, kick_side, kick_origin),
+                                      clearance(ball, support_side, Eigen::Vector2d::Zero()));
+        CAPTURE(x, y, brute);
+        CHECK(engine.ballClearanceOf(ball) == Approx(brute).margin(0.0001 + 1e-9));
+        if (std::abs(brute - margin) < 0.0002) continue;  // within the sampling error of the threshold
+        (brute < margin ? refused : accepted) += 1;
+      }
+    }
+    CHECK(refused > 50);
+    CHECK(accepted > 50);
+    // start() refuses the former grid balls before building anything; the engine stays idle.
+    for (const auto& ball : std::vector<std::array<double, 3>>{
+             {0.13, -0.10, 0.0}, {0.13, -0.09, 0.0}, {0.145, -0.09, 0.0}, {0.11, -0.08, 25.0}, {0.13, -0.08, 25.0},
+             {0.10, 0.0, 0.0}, {0.0, -0.15, 0.0}}) {
+      CAPTURE(ball[0], ball[1], ball[2]);
+      CHECK(engine.start(requestFor<double>(foot, ball[0], ball[1], ball[2])) == Status::BallOverlapsFoot);
+      CHECK(engine.ballClearance() < margin);
+      CHECK(engine.phase() == kickdyn::KickPhase::Idle);
+    }
+    // 0.6 mm in front of the sole's front: accepted.
+    REQUIRE(engine.start(requestFor<double>(foot, kDefaultBall[0], kDefaultBall[1], 0.0)) == Status::Ok);
+    CHECK(engine.ballClearance() >= margin);
   }
 }
 

@@ -369,6 +369,64 @@ TEMPLATE_TEST_CASE("sole outline distance equals a brute-force sampling of both 
         Approx(-(0.03877 + 0.03877 - 0.0745)).margin(4e-5));
 }
 
+TEMPLATE_TEST_CASE("disc-to-outline distance equals a brute-force sampling of the outline", "[kick]", float, double) {
+  // Independent: the outline sampled every 0.2 mm along its edges (winding number for inside); the disc overlaps the
+  // sole exactly when its centre is inside or closer to the samples than its radius.
+  using Vector2 = Eigen::Matrix<TestType, 2, 1>;
+  const auto outline = kickdyn::nao::soleOutline<TestType>(kickdyn::nao::Side::Right);
+  const auto outline_d = kickdyn::nao::soleOutline<double>(kickdyn::nao::Side::Right);
+  const Eigen::Vector2d origin(0.0, -0.1);  // the resting right kick foot of nao::kickGeometry()
+  std::vector<Eigen::Vector2d> samples;
+  for (std::size_t i = 0; i < outline_d.size(); ++i) {
+    const Eigen::Vector2d p = outline_d[i] + origin;
+    const Eigen::Vector2d q = outline_d[(i + 1) % outline_d.size()] + origin;
+    const int steps = static_cast<int>(std::ceil((q - p).norm() / 0.0002));
+    for (int k = 0; k < steps; ++k) samples.push_back(p + (q - p) * (k / static_cast<double>(steps)));
+  }
+  auto inside = [&](const Eigen::Vector2d& c) {
+    double angle = 0;
+    for (std::size_t i = 0; i < outline_d.size(); ++i) {
+      const Eigen::Vector2d u = outline_d[i] + origin - c;
+      const Eigen::Vector2d v = outline_d[(i + 1) % outline_d.size()] + origin - c;
+      angle += std::atan2(u.x() * v.y() - u.y() * v.x(), u.dot(v));
+    }
+    return std::abs(angle) > 3.14159;
+  };
+  std::mt19937 random(9);
+  std::uniform_real_distribution<double> x(-0.12, 0.2), y(-0.2, 0.0);
+  const double radius = 0.05;
+  int overlapping = 0, apart = 0, centre_inside = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Vector2d centre(x(random), y(random));
+    CAPTURE(centre.transpose());
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& p : samples) nearest = std::min(nearest, (p - centre).norm());
+    const bool in = inside(centre);
+    const double computed = static_cast<double>(kickdyn::signedDiscPolygonDistance(
+        Vector2(centre.cast<TestType>()), TestType(radius), outline, Vector2(origin.cast<TestType>())));
+    // The sampled distance is at most 0.1 mm above the true one (samples 0.2 mm apart on straight edges).
+    const double expected = in ? -nearest - radius : nearest - radius;
+    CHECK(computed == Approx(expected).margin(0.0001 + 1e-5));
+    if (in) ++centre_inside;
+    if (computed < 0) {
+      ++overlapping;
+      CHECK((in || nearest < radius + 0.0001 + 1e-5));
+    } else {
+      ++apart;
+      CHECK_FALSE(in);
+      CHECK(nearest >= radius - 1e-5);
+    }
+  }
+  CHECK(overlapping > 30);
+  CHECK(apart > 30);
+  CHECK(centre_inside > 3);
+  // The resting sole's front (x = 0.09942 m at y = −0.0898 m): a 100 mm ball centred 0.1494 m ahead touches it.
+  CHECK(static_cast<double>(kickdyn::signedDiscPolygonDistance(Vector2(TestType(0.15), TestType(-0.08985)),
+                                                               TestType(radius), outline,
+                                                               Vector2(origin.cast<TestType>()))) ==
+        Approx(0.15 - 0.09942 - radius).margin(1e-6));
+}
+
 TEMPLATE_TEST_CASE("the curve passes the ball at the requested speed (central difference)", "[kick]", float, double) {
   using Scalar = TestType;
   const auto geometry = kickdyn::nao::kickGeometry<Scalar>();

@@ -25,8 +25,8 @@ echo "|---|---|---|---|---|---|---|---|---|---|---|"
 # Balls per direction (right foot; mirrored for the left): where the engine accepts kicks of that direction.
 balls_for() {
   case $1 in
-    0) echo "0.15,-0.09 0.13,-0.10 0.15,-0.10" ;;
-    25) echo "0.12,-0.08 0.13,-0.08 0.15,-0.08" ;;
+    0) echo "0.15,-0.09 0.16,-0.10 0.15,-0.10" ;;
+    25) echo "0.15,-0.08 0.155,-0.08 0.165,-0.08" ;;
     50) echo "${KICKDYN_SIM_BALLS_50:-0.15,-0.11 0.16,-0.11 0.15,-0.12}" ;;
     80) echo "${KICKDYN_SIM_BALLS_80:-0.15,-0.12 0.16,-0.12 0.15,-0.13}" ;;
   esac

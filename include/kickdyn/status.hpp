@@ -25,6 +25,7 @@ enum class Status {
   NoFeasibleSpeed,       ///< no foot speed keeps the whole curve within reach
   NoContactPoint,        ///< no point of the foot contour has its tangent orthogonal to the direction
   FeetCollide,           ///< the kick foot's sole would pass through (or too close to) the support foot's
+  BallOverlapsFoot,      ///< the ball lies on (or too close to) the resting kick foot or the support foot
   // dynamics
   NoGroundContact,       ///< vertical ground force not clearly positive: the ZMP does not exist
   // control
@@ -56,6 +57,7 @@ constexpr std::string_view statusName(Status status) noexcept {
     case Status::NoFeasibleSpeed: return "no_feasible_speed";
     case Status::NoContactPoint: return "no_contact_point";
     case Status::FeetCollide: return "feet_collide";
+    case Status::BallOverlapsFoot: return "ball_overlaps_foot";
     case Status::NoGroundContact: return "no_ground_contact";
     case Status::NotStabilizable: return "not_stabilizable";
     case Status::NotDetectable: return "not_detectable";

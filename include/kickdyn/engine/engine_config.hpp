@@ -135,6 +135,11 @@ struct KickEngineConfig {
   Scalar abort_duration = Scalar(0.5);   ///< time to reach the safe stance after an abort [s]
   Scalar sensor_limit_margin = Scalar(0.2);  ///< joint angles this far beyond their limits are rejected [rad]
   BallModel<Scalar> ball;
+  /// start() refuses a ball (BallOverlapsFoot) whose disc (ball.ball_diameter / 2 around its centre) comes closer
+  /// than this to the resting kick foot's or the support foot's sole outline (robots/nao_feet.hpp) [m]. 0.5 mm:
+  /// the resting NAO sole's front is at x = 0.0994 m, so a 100 mm ball at x = 0.15 m is 0.6 mm in front of it
+  /// (MuJoCo: such a ball stays put, one at x ≤ 0.14 m is pushed away before the kick, docs/simulation.md).
+  Scalar ball_foot_clearance = Scalar(0.0005);
 };
 
 /// One cycle's sensor values. Create with KickEngine::makeSensorInput() (sized for the model).

@@ -169,10 +169,16 @@ class KickEngine {
   // ---- per-kick -------------------------------------------------------------------------------------------------
   /// Builds the kick-foot trajectory and the ZMP plan. The request's kick foot must be the engine's. Statuses: those
   /// of KickFootTrajectory::build(), DurationTooShort/InvalidInput for a T beyond max_kick_duration or a foot that
-  /// does not fit; then nothing changes. The engine must be idle, done or aborted-and-settled.
+  /// does not fit, BallOverlapsFoot for a ball on a foot (ballClearance()); then nothing changes. The engine must be
+  /// idle, done or aborted-and-settled.
   Status start(const KickRequest<Scalar>& request) noexcept {
-    if (request.kick_foot != config_.kick_foot || !(request.duration <= config_.max_kick_duration)) {
+    if (request.kick_foot != config_.kick_foot || !(request.duration <= config_.max_kick_duration) ||
+        !request.ball.allFinite()) {
       return Status::InvalidInput;
+    }
+    ball_clearance_ = ballClearanceOf(request.ball);
+    if (!(ball_clearance_ >= config_.ball_foot_clearance)) {
+      return Status::BallOverlapsFoot;
     }
     Status status = buildReachable(request);
     if (status == Status::Ok) {
@@ -205,6 +211,20 @@ class KickEngine {
   bool speedCappedByJointRates() const noexcept { return speed_capped_by_rates_; }
   /// The kick sole's closest approach to the support sole while low on the last built curve (foot_clearance.hpp).
   const FootClearance<Scalar>& footClearance() const noexcept { return foot_clearance_; }
+  /// The last start()'s ball: the smallest signed distance of its disc (config().ball.ball_diameter / 2) to the
+  /// resting kick sole's and the support sole's outlines [m] (< 0: overlapping; foot_clearance.hpp).
+  Scalar ballClearance() const noexcept { return ball_clearance_; }
+  /// That distance for a ball at `ball` (support-sole frame) [m].
+  Scalar ballClearanceOf(const Vector2& ball) const noexcept {
+    const Scalar radius = config_.ball.ball_diameter / Scalar(2);
+    const nao::Side support_side = config_.kick_foot == KickFoot::Right ? nao::Side::Left : nao::Side::Right;
+    const nao::Side kick_side = support_side == nao::Side::Left ? nao::Side::Right : nao::Side::Left;
+    const Scalar to_kick_foot = signedDiscPolygonDistance(ball, radius, nao::soleOutline<Scalar>(kick_side),
+                                                          Vector2(geometry_.start.template head<2>()));
+    const Scalar to_support_foot =
+        signedDiscPolygonDistance(ball, radius, nao::soleOutline<Scalar>(support_side), Vector2::Zero().eval());
+    return std::min(to_kick_foot, to_support_foot);
+  }
 
   /// start() with the foot speed from a desired ball distance or speed (kick_strength.hpp); request.speed is
   /// replaced, and the trajectory caps it at the reach limit (trajectory().speed()).
@@ -324,6 +344,7 @@ class KickEngine {
     else if (!positive(c.abort_duration)) problem = "abort_duration must be positive";
     else if (!(c.sensor_limit_margin >= Scalar(0))) problem = "sensor_limit_margin must be >= 0";
     else if (!c.ball.valid()) problem = "the ball model needs positive masses, diameter, deceleration, e in [0, 1]";
+    else if (!(c.ball_foot_clearance >= Scalar(0) && c.ball_foot_clearance <= Scalar(0.05))) problem = "ball_foot_clearance must be in [0, 0.05] m";
     else if (!c.target_zmp.allFinite()) problem = "target_zmp must be finite";
     else if (!c.geometry.plausible()) problem = "the kick geometry is implausible";
     if (!problem.empty()) {
@@ -877,6 +898,7 @@ class KickEngine {
   Scalar reach_failure_time_ = Scalar(0);
   static constexpr int kClearanceSamples = 450;  // 2 ms steps of a 0.9 s kick: ~2 mm of travel at 1 m/s
   FootClearance<Scalar> foot_clearance_;
+  Scalar ball_clearance_ = std::numeric_limits<Scalar>::infinity();
   VectorX predicted_;
   VectorX reach_q_;
   VectorX velocity_limit_;    // [rad/s] per coordinate (URDF5; +max when none)

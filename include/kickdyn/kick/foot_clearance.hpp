@@ -1,6 +1,7 @@
 /// @file foot_clearance.hpp
 /// How close the kick foot's sole outline comes to the support foot's along a kick-foot trajectory: the signed
-/// distance of two polygons (positive apart, negative overlapping) and its minimum over the low part of the curve.
+/// distance of two polygons (positive apart, negative overlapping) and its minimum over the low part of the curve;
+/// and the signed distance of a disc (the ball) to a sole outline.
 ///
 /// Frame: the support-foot sole frame (x forward, y left, z up), SI units. Both outlines are given in their own sole
 /// frames; the kick foot keeps the support foot's orientation (as on KickFootTrajectory), so its outline is only
@@ -115,6 +116,19 @@ Scalar signedPolygonDistance(const std::array<Eigen::Matrix<Scalar, 2, 1>, N>& a
     }
   }
   return overlap ? -depth : distance;
+}
+
+/// Signed distance of the disc of `radius` around `centre` to the polygon + offset: the distance of the centre to
+/// the polygon's boundary minus the radius when the centre is outside (> 0: apart, ≤ 0: the disc touches or
+/// overlaps), minus (that distance + the radius) when the centre is inside. Used for the ball (its horizontal
+/// cross-section at the equator) against a sole outline.
+template <typename Scalar, std::size_t N>
+Scalar signedDiscPolygonDistance(const Eigen::Matrix<Scalar, 2, 1>& centre, Scalar radius,
+                                 const std::array<Eigen::Matrix<Scalar, 2, 1>, N>& polygon,
+                                 const Eigen::Matrix<Scalar, 2, 1>& offset) noexcept {
+  const Eigen::Matrix<Scalar, 2, 1> local = centre - offset;
+  const Scalar boundary = detail::boundaryDistance(local, polygon);
+  return detail::insidePolygon(local, polygon) ? -boundary - radius : boundary - radius;
 }
 
 /// The closest approach of the kick sole to the support sole along a curve.
