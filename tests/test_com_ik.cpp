@@ -143,6 +143,9 @@ TEMPLATE_TEST_CASE("COM IK reaches demanded COM positions over the support sole"
         REQUIRE(kickdyn::computeForwardKinematics(stance.model, check, q) == Status::Ok);
         const Eigen::Matrix<TestType, 3, 1> com = kickdyn::centerOfMass(stance.model, check);
         CHECK_THAT(com, IsApprox(demand.com, positionTolerance<TestType>()));
+        const TestType exact = TestType(16) * Eigen::NumTraits<TestType>::epsilon();
+        CHECK_THAT(result.com, IsApprox(com, exact));  // the returned iterate's COM, its poses in the workspace
+        CHECK_THAT(kickdyn::centerOfMass(stance.model, stance.workspace), IsApprox(com, exact));
         const auto torso = kickdyn::linkPose(stance.model, check, stance.torso);
         CHECK_THAT(torso.rotation, IsApprox(demand.sole_R_torso, 10 * positionTolerance<TestType>()));
         // The kick foot keeps its demanded pose: upright torso on a flat support foot leaves HipYawPitch at 0, so
@@ -231,6 +234,10 @@ TEMPLATE_TEST_CASE("COM IK respects its iteration bound and returns the best ite
   REQUIRE(kickdyn::computeForwardKinematics(stance.model, check, q) == Status::Ok);
   const Eigen::Matrix<TestType, 3, 1> com = kickdyn::centerOfMass(stance.model, check);
   CHECK(result.com_error == Approx((com - demand.com).template head<2>().norm()).margin(1e-6));
+  // The reported COM is the returned iterate's, and the solver's workspace holds that iterate's poses.
+  const TestType exact = TestType(16) * Eigen::NumTraits<TestType>::epsilon();
+  CHECK_THAT(result.com, IsApprox(com, exact));
+  CHECK_THAT(kickdyn::centerOfMass(stance.model, stance.workspace), IsApprox(com, exact));
   // Better than where it started.
   CHECK(result.com_error < (stance.start_com - demand.com).template head<2>().norm());
   // Zero iterations only evaluates the start (with the kick leg re-solved).

@@ -778,7 +778,7 @@ class KickEngine {
         (ik == Status::Unreachable && !(result.kick_position_error <= config_.max_kick_foot_error))) {
       return Status::Unreachable;
     }
-    telemetry_.commanded_com = centerOfMass(model_, workspace_);
+    telemetry_.commanded_com = result.com;  // the COM of the returned iterate, whose poses the workspace holds
     command_ = nominal_;
 
     if (config_.balancer == BalancerKind::Lqr) {

@@ -27,6 +27,7 @@
 #include "kickdyn/spatial/transform.hpp"
 #include "kickdyn/status.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -34,6 +35,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace kickdyn::nao {
 
@@ -69,6 +71,7 @@ struct ComIkResult {
   Scalar kick_position_error = Scalar(0);     ///< [m] kick-sole origin from its demand (0 unless unreachable)
   Scalar kick_heading_error = Scalar(0);      ///< [rad] turn of the kick sole about its normal (HipYawPitch coupling)
   Status kick_leg_status = Status::Ok;        ///< LegIk's status for the kick leg at the returned iterate
+  Eigen::Matrix<Scalar, 3, 1> com = Eigen::Matrix<Scalar, 3, 1>::Zero();  ///< [m] COM of the returned iterate
 };
 
 /// The solver for one support side; holds index maps and every buffer (allocation-free after construction).
@@ -122,6 +125,12 @@ class ComIk {
     if (model.links()[static_cast<std::size_t>(torso_link_)].body != support_body_[0]) {
       throw std::invalid_argument("kickdyn::nao::ComIk: the torso must ride on the support HipYawPitch body");
     }
+    torso_chain_ = chainToRoot(model, support_body_[0]);
+    for (Eigen::Index body = 1; body < model.numBodies(); ++body) {
+      if (std::find(torso_chain_.begin(), torso_chain_.end(), body) == torso_chain_.end()) {
+        off_torso_chain_.push_back(body);
+      }
+    }
     best_q_.setZero();
   }
 
@@ -152,10 +161,12 @@ class ComIk {
     Scalar best_cost = std::numeric_limits<Scalar>::infinity();
     ComIkResult<Scalar> best;
     Vector6 error;
+    bool workspace_holds_best = false;  // the poses of the last evaluate() are those of best_q_
     for (int iteration = 0;; ++iteration) {
       const ComIkResult<Scalar> current = evaluate(model, workspace, demand, q, error);
       const Scalar cost = error.squaredNorm();
-      if (cost < best_cost) {
+      workspace_holds_best = cost < best_cost;
+      if (workspace_holds_best) {
         best_cost = cost;
         best = current;
         best_q_ = q;
@@ -167,6 +178,7 @@ class ComIk {
         if (converged) {
           best = current;
           best_q_ = q;
+          workspace_holds_best = true;
         }
         best.iterations = iteration;
         best.status = best.kick_leg_status != Status::Ok ? Status::Unreachable
@@ -176,7 +188,9 @@ class ComIk {
       step(model, workspace, error, q);
     }
     q = best_q_;
-    static_cast<void>(computeForwardKinematics(model, workspace, q));
+    if (!workspace_holds_best) {
+      static_cast<void>(computeForwardKinematics(model, workspace, q));
+    }
     if (!allFinite(q)) {  // cannot happen with finite input; keeps the no-NaN promise unconditional
       result.status = Status::InvalidInput;
       return result.status;
@@ -223,7 +237,7 @@ class ComIk {
   ComIkResult<Scalar> evaluate(const Model<Scalar>& model, Workspace<Scalar>& workspace,
                                const ComIkDemand<Scalar>& demand, Eigen::Ref<VectorX> q, Vector6& error) noexcept {
     ComIkResult<Scalar> result;
-    static_cast<void>(computeForwardKinematics(model, workspace, q));
+    static_cast<void>(computeChainPoses(model, workspace, q, torso_chain_));  // the torso rides on the support leg
     const PluckerTransform<Scalar> sole_X_torso = linkPose(model, workspace, torso_link_);
     const PluckerTransform<Scalar> torso_X_kick = sole_X_torso.inverse() * demand.sole_X_kick_sole;
     LegAngles<Scalar> kick_angles;
@@ -234,8 +248,9 @@ class ComIk {
     for (std::size_t j = 1; j < 6; ++j) {
       q(kick_coordinate_[j]) = kick_angles(static_cast<Eigen::Index>(j));
     }
-    static_cast<void>(computeForwardKinematics(model, workspace, q));
+    static_cast<void>(computeChainPoses(model, workspace, q, off_torso_chain_));  // the chain's poses stand
     const Vector3 com = centerOfMass(model, workspace);
+    result.com = com;
     const PluckerTransform<Scalar> torso = linkPose(model, workspace, torso_link_);
     const PluckerTransform<Scalar> kick = linkPose(model, workspace, kick_sole_link_);
     const Vector3 com_error = demand.com - com;
@@ -279,7 +294,13 @@ class ComIk {
       constraint_kick.col(static_cast<Eigen::Index>(j) - 1) = constraintColumn(kick_body_[j]);
     }
     // ∂q_k/∂q_s = −C_k⁻¹ C_s keeps the kick sole in place (the analytic kick-leg IK's invariant).
-    const Eigen::Matrix<Scalar, 5, 6> dkick_dsupport = -(constraint_kick.partialPivLu().solve(constraint_support));
+    // Column by column: the vector solves stay small fixed-size loops (a matrix right-hand side takes Eigen's
+    // blocked triangular solver).
+    const Eigen::PartialPivLU<Eigen::Matrix<Scalar, 5, 5>> constraint_kick_lu(constraint_kick);
+    Eigen::Matrix<Scalar, 5, 6> dkick_dsupport;
+    for (Eigen::Index j = 0; j < 6; ++j) {
+      dkick_dsupport.col(j) = -constraint_kick_lu.solve(constraint_support.col(j).eval());
+    }
     Eigen::Matrix<Scalar, 3, 6> com_support;
     Eigen::Matrix<Scalar, 3, 5> com_kick;
     for (std::size_t j = 0; j < 6; ++j) {
@@ -347,6 +368,8 @@ class ComIk {
   std::array<Eigen::Index, 6> kick_coordinate_{};
   Eigen::Index torso_link_ = 0;
   Eigen::Index kick_sole_link_ = 0;
+  std::vector<Eigen::Index> torso_chain_;      // root to the torso's body: the support leg
+  std::vector<Eigen::Index> off_torso_chain_;  // every other body (kick leg, arms, head)
 };
 
 }  // namespace kickdyn::nao
