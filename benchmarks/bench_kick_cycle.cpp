@@ -7,6 +7,11 @@
 // One repetition times ONE engine update(); the engine and plant persist across repetitions (function-local state),
 // so the repetitions walk through consecutive cycles of complete kicks (shift, kick, return; restarted when done).
 // The aggregates over the repetitions are therefore the per-cycle distribution: median, p99 and max.
+//
+// Two clocks: the named cases time update() with the framework's PauseTiming()/ResumeTiming() around the plant
+// (as measured since the cases exist; the pauses' own clock reads, a process-CPU-time system call among them, fall
+// partly into the timed region); the ...ManualTime cases time exactly the update() call with std::chrono's
+// steady_clock (UseManualTime: the "Time" column is that wall time, "CPU" is meaningless there).
 // Run: bench_kick_cycle --benchmark_report_aggregates_only=true
 #include "kickdyn/engine/kick_engine.hpp"
 #include "kickdyn/engine/simulated_plant.hpp"
@@ -14,6 +19,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -52,24 +58,42 @@ struct Rig {
   kickdyn::JointCommands<double> commands;
 };
 
+// A new kick (and a fresh plant) once the last one is over.
+void restartWhenDone(Rig& rig) {
+  const kickdyn::KickPhase phase = rig.engine.phase();
+  if (phase != kickdyn::KickPhase::ShiftZmp && phase != kickdyn::KickPhase::Kick &&
+      phase != kickdyn::KickPhase::ReturnZmp) {
+    rig.plant = Rig::newPlant(rig.engine);
+    rig.commands = rig.engine.makeCommands();
+    kickdyn::KickRequest<double> request;
+    request.ball << 0.15, -0.09;  // nao_kick's default ball
+    benchmark::DoNotOptimize(rig.engine.start(request));
+  }
+}
+
 void runCycle(benchmark::State& state, Rig& rig) {
   for (auto _ : state) {
     state.PauseTiming();
-    const kickdyn::KickPhase phase = rig.engine.phase();
-    if (phase != kickdyn::KickPhase::ShiftZmp && phase != kickdyn::KickPhase::Kick &&
-        phase != kickdyn::KickPhase::ReturnZmp) {
-      rig.plant = Rig::newPlant(rig.engine);
-      rig.commands = rig.engine.makeCommands();
-      kickdyn::KickRequest<double> request;
-      request.ball << 0.15, -0.09;  // nao_kick's default ball
-      benchmark::DoNotOptimize(rig.engine.start(request));
-    }
+    restartWhenDone(rig);
     rig.plant->sense(rig.input);
     state.ResumeTiming();
     benchmark::DoNotOptimize(rig.engine.update(rig.input, rig.commands));
     state.PauseTiming();
     rig.plant->step(rig.commands);
     state.ResumeTiming();
+  }
+}
+
+// The plant and the restarts outside any timing; each repetition reports the wall time of its update() alone.
+void runCycleManualTime(benchmark::State& state, Rig& rig) {
+  for (auto _ : state) {
+    restartWhenDone(rig);
+    rig.plant->sense(rig.input);
+    const auto begin = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(rig.engine.update(rig.input, rig.commands));
+    const auto end = std::chrono::steady_clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(end - begin).count());
+    rig.plant->step(rig.commands);
   }
 }
 
@@ -88,6 +112,15 @@ void BM_KickCyclePreviewDelayedCommand(benchmark::State& state) {
 void BM_KickCycleLqrDelayedCommand(benchmark::State& state) {
   static Rig rig(kickdyn::BalancerKind::Lqr, kickdyn::JointEstimateKind::DelayedCommand);
   runCycle(state, rig);
+}
+
+void BM_KickCyclePreviewManualTime(benchmark::State& state) {
+  static Rig rig(kickdyn::BalancerKind::Preview);
+  runCycleManualTime(state, rig);
+}
+void BM_KickCycleLqrManualTime(benchmark::State& state) {
+  static Rig rig(kickdyn::BalancerKind::Lqr);
+  runCycleManualTime(state, rig);
 }
 
 }  // namespace
@@ -113,6 +146,21 @@ BENCHMARK(BM_KickCyclePreviewDelayedCommand)
     ->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_KickCycleLqrDelayedCommand)
     ->Unit(benchmark::kMicrosecond)
+    ->Iterations(1)
+    ->Repetitions(600)
+    ->ComputeStatistics("p99", p99Of)
+    ->ComputeStatistics("max", maxOf);
+
+BENCHMARK(BM_KickCyclePreviewManualTime)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Repetitions(600)
+    ->ComputeStatistics("p99", p99Of)
+    ->ComputeStatistics("max", maxOf);
+BENCHMARK(BM_KickCycleLqrManualTime)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
     ->Iterations(1)
     ->Repetitions(600)
     ->ComputeStatistics("p99", p99Of)
