@@ -13,6 +13,7 @@
 #include "kickdyn/engine/kick_engine.hpp"
 #include "kickdyn/engine/kick_run.hpp"
 #include "cli_util.hpp"
+#include "kick_command_line.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -28,7 +29,7 @@
 namespace {
 
 using kickdyn_examples::gnuplotAvailable;
-using kickdyn_examples::parsePair;
+using kickdyn_examples::KickCommandLine;
 
 using Json = nlohmann::json;
 
@@ -87,22 +88,8 @@ void plot(const std::string& dir, const std::string& balancer, const std::string
 
 int main(int argc, char** argv) {
   CLI::App app{"nao_kick: one NAO kick by the kickdyn engine on the built-in plant"};
-  std::string balancer = "preview";
-  std::string foot = "right";
-  std::string ball = "0.15,-0.09";
-  double direction = 0.0;
-  double duration = 0.9;
-  double speed = 1.0;
-  std::string robot = "nao-v5";
-  std::string out = "out/nao_kick";
-  app.add_option("--balancer", balancer, "lqr or preview")->check(CLI::IsMember({"lqr", "preview"}));
-  app.add_option("--foot", foot, "kick foot: left or right")->check(CLI::IsMember({"left", "right"}));
-  app.add_option("--ball", ball, "ball position X,Y [m] in the support sole (right foot; y mirrored for the left)");
-  app.add_option("--direction", direction, "kick direction [deg] from x towards y (mirrored for the left foot)");
-  app.add_option("--duration", duration, "kick-foot motion time T [s]");
-  app.add_option("--speed", speed, "foot speed v at the ball [m/s]");
-  app.add_option("--robot", robot, "nao-v5 or nao-v6")->check(CLI::IsMember({"nao-v5", "nao-v6"}));
-  app.add_option("--out", out, "output directory");
+  KickCommandLine options("out/nao_kick");
+  options.addTo(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -111,22 +98,14 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   }
-  double bx = 0.0;
-  double by = 0.0;
-  if (!parsePair(ball, bx, by)) {
-    return refuse("invalid_input", "--ball must be X,Y, got '" + ball + "'");
-  }
   kickdyn::KickEngineConfig<double> config;
-  config.version = robot == "nao-v6" ? kickdyn::nao::Version::V6 : kickdyn::nao::Version::V5;
-  config.balancer = balancer == "lqr" ? kickdyn::BalancerKind::Lqr : kickdyn::BalancerKind::Preview;
-  config.kick_foot = foot == "left" ? kickdyn::KickFoot::Left : kickdyn::KickFoot::Right;
   kickdyn::KickRequest<double> request;
-  const double mirror = foot == "left" ? -1.0 : 1.0;
-  request.ball = Eigen::Vector2d(bx, mirror * by);
-  request.direction = kickdyn::KickRequest<double>::directionFromDegrees(mirror * direction);
-  request.duration = duration;
-  request.speed = speed;
-  request.kick_foot = config.kick_foot;
+  std::string bad_option;
+  if (!options.apply(config, request, bad_option)) {
+    return refuse("invalid_input", bad_option);
+  }
+  const std::string& balancer = options.balancer;
+  const std::string& out = options.out;
 
   // The chosen balancer's run gives the JSON; the other balancer's run of the same request is only for Fig. 4.
   kickdyn::KickRunLog<double> log;

@@ -21,6 +21,7 @@
 // angle) for the left, as nao_kick does.
 #include "kickdyn/sim/kick_simulation.hpp"
 #include "cli_util.hpp"
+#include "kick_command_line.hpp"
 #ifdef KICKDYN_NAO_KICK_SIM_RENDER
 #include "sim_frame_render.hpp"
 #endif
@@ -82,25 +83,11 @@ void plot(const std::string& dir) {
 
 int main(int argc, char** argv) {
   CLI::App app{"nao_kick_sim: one NAO kick by the kickdyn engine in MuJoCo, closed loop"};
-  std::string balancer = "preview";
-  std::string foot = "right";
-  std::string ball = "0.15,-0.09";
-  double direction = 0.0;
-  double speed = 1.0;
-  double duration = 0.9;
-  std::string robot = "nao-v5";
-  std::string out = "out/nao_kick_sim";
+  kickdyn_examples::KickCommandLine options("out/nao_kick_sim");
+  options.addTo(app);
   bool png = false;
   kickdyn::sim::KickSimulationConfig config;
-  app.add_option("--balancer", balancer, "lqr or preview")->check(CLI::IsMember({"lqr", "preview"}));
-  app.add_option("--foot", foot, "kick foot: left or right")->check(CLI::IsMember({"left", "right"}));
-  app.add_option("--ball", ball, "ball position X,Y [m] in the support sole (right foot; y mirrored for the left)");
-  app.add_option("--direction", direction, "kick direction [deg] from x towards y (mirrored for the left foot)");
-  app.add_option("--speed", speed, "foot speed v at the ball [m/s]");
-  app.add_option("--out", out, "output directory");
   app.add_flag("--png", png, "render a frame at ball contact (needs a MuJoCo renderer)");
-  app.add_option("--duration", duration, "kick-foot motion time T [s]");
-  app.add_option("--robot", robot, "nao-v5 or nao-v6")->check(CLI::IsMember({"nao-v5", "nao-v6"}));
   app.add_option("--friction", config.scene.friction, "floor and sole friction coefficient");
   app.add_option("--mass-scale", config.scene.mass_scale, "factor on every link's mass and inertia");
   app.add_option("--torque-scale", config.scene.torque_scale, "factor on every servo's torque limit");
@@ -118,20 +105,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   config.early_touchdown = !no_early_touchdown;
-  double bx = 0.0;
-  double by = 0.0;
-  if (!kickdyn_examples::parsePair(ball, bx, by)) {
-    return refuse("invalid_input", "--ball must be X,Y, got '" + ball + "'");
+  std::string bad_option;
+  if (!options.apply(config.engine, config.request, bad_option)) {
+    return refuse("invalid_input", bad_option);
   }
-  config.engine.version = robot == "nao-v6" ? kickdyn::nao::Version::V6 : kickdyn::nao::Version::V5;
-  config.engine.balancer = balancer == "lqr" ? kickdyn::BalancerKind::Lqr : kickdyn::BalancerKind::Preview;
-  config.engine.kick_foot = foot == "left" ? kickdyn::KickFoot::Left : kickdyn::KickFoot::Right;
-  const double mirror = foot == "left" ? -1.0 : 1.0;
-  config.request.kick_foot = config.engine.kick_foot;
-  config.request.ball = Eigen::Vector2d(bx, mirror * by);
-  config.request.direction = kickdyn::KickRequest<double>::directionFromDegrees(mirror * direction);
-  config.request.duration = duration;
-  config.request.speed = speed;
+  const std::string& balancer = options.balancer;
+  const std::string& foot = options.foot;
+  const std::string& out = options.out;
+  const double mirror = foot == "left" ? -1.0 : 1.0;  // the result's direction, like the request's, for the right foot
 
   std::error_code error;
   std::filesystem::create_directories(out, error);
