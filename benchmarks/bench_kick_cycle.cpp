@@ -71,13 +71,20 @@ void restartWhenDone(Rig& rig) {
   }
 }
 
-void runCycle(benchmark::State& state, Rig& rig) {
+// `timed_update` false: the same loop with update() moved out of the timed region (BM_KickCycleHarnessOnly), i.e.
+// what the pauses themselves leave in the named cases' figures.
+void runCycle(benchmark::State& state, Rig& rig, bool timed_update = true) {
   for (auto _ : state) {
     state.PauseTiming();
     restartWhenDone(rig);
     rig.plant->sense(rig.input);
+    if (!timed_update) {
+      benchmark::DoNotOptimize(rig.engine.update(rig.input, rig.commands));
+    }
     state.ResumeTiming();
-    benchmark::DoNotOptimize(rig.engine.update(rig.input, rig.commands));
+    if (timed_update) {
+      benchmark::DoNotOptimize(rig.engine.update(rig.input, rig.commands));
+    }
     state.PauseTiming();
     rig.plant->step(rig.commands);
     state.ResumeTiming();
@@ -114,6 +121,10 @@ void BM_KickCycleLqrDelayedCommand(benchmark::State& state) {
   runCycle(state, rig);
 }
 
+void BM_KickCycleHarnessOnly(benchmark::State& state) {
+  static Rig rig(kickdyn::BalancerKind::Preview);
+  runCycle(state, rig, false);
+}
 void BM_KickCyclePreviewManualTime(benchmark::State& state) {
   static Rig rig(kickdyn::BalancerKind::Preview);
   runCycleManualTime(state, rig);
@@ -151,6 +162,12 @@ BENCHMARK(BM_KickCycleLqrDelayedCommand)
     ->ComputeStatistics("p99", p99Of)
     ->ComputeStatistics("max", maxOf);
 
+BENCHMARK(BM_KickCycleHarnessOnly)
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(1)
+    ->Repetitions(600)
+    ->ComputeStatistics("p99", p99Of)
+    ->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_KickCyclePreviewManualTime)
     ->Unit(benchmark::kMicrosecond)
     ->UseManualTime()
