@@ -5,17 +5,17 @@
 /// Model (per cycle T, the same for every joint): d_j ← F d_j + w_j, F = [1 T T²/2; 0 1 T; 0 0 1],
 /// Q_j = diag(σ_pos², σ_vel², σ_acc²); joint j at rows 3j..3j+2. A measurement is one scalar z = h·d + v, v ~ N(0, r):
 /// a joint angle (h = e_{3j}) or one gyro axis (a dense row); uncorrelated scalars applied one after another equal
-/// the batch update. Costs: predict() 36·J(J+1)/2 block products instead of the (3J)³ of a dense F P Fᵀ, a scalar
-/// update O((3J)²) (no factorisation, no matrix inverse), against the O((3J)³) triangularisations of the square-root
-/// KalmanFilter (kalman_filter.hpp).
+/// the batch update. Costs: predict() 4·J row or column operations of length 3J instead of the (3J)³ of a dense
+/// F P Fᵀ, a scalar update O((3J)²) (no factorisation, no matrix inverse), against the O((3J)³) triangularisations of
+/// the square-root KalmanFilter (kalman_filter.hpp).
 ///
 /// Numerics: the covariance P is stored dense and symmetric in double whatever Scalar is (with Wenk's noise P spans
 /// 1e-12..3, far beyond float's 1/ε ≈ 1.7e7: a float P loses definiteness to rounding, see docs/estimation.md). The
 /// prediction applies F's two row and two column operations per joint in place (F P Fᵀ without a product). The
 /// scalar update with the optimal gain k = u / s, u = P hᵀ, s = h u + r, is P⁺ = P − u uᵀ / s (the Joseph form
 /// (I − k h)P(I − k h)ᵀ + r k kᵀ equals it for this k), applied in place as P − w wᵀ, w = u / √s, which keeps P
-/// exactly symmetric (no copy, no temporary matrix); an update whose s or new diagonal is not positive and finite is refused with x and P
-/// unchanged (checked before P is touched). Units: rad, rad/s, rad/s², s. No allocation.
+/// exactly symmetric (no copy, no temporary matrix); an update whose s or new diagonal is not positive and finite
+/// is refused with x and P unchanged (checked before P is touched). Units: rad, rad/s, rad/s², s. No allocation.
 #pragma once
 
 #include "kickdyn/config.hpp"
