@@ -107,15 +107,21 @@ struct DirectionCase {
 //   limit, the follow-through (inwards) beside the support foot (y = −0.085: Unreachable, −0.075:
 //   DirectionIntoSupportLeg). x 0.15–0.17 m start and complete; (0.16, −0.08) passes the ball 3.1 % slower than the
 //   curve (seed 7, > kSpeedTolerance), (0.17, −0.08) keeps the LQR's true ZMP 6.3 mm inside.
-// - 50°, 80° inward: no ball starts (the ball segment's 61–79 mm sideways run does not fit between the support
-//   foot and the ankle-roll limit; Unreachable or BallOutOfReach). The balls below came closest ((0.15, −0.08) at
-//   50°: the ankle roll in the wind-up); they must be refused cleanly, and any that starts must complete.
+// - 50° inward: the engine's steep-kick profile (KickEngineConfig::steep: the strike at the support foot's toe, the
+//   COM 2 cm further forward, λ1 = 0.05, λ2 = 0, v capped at 0.5 m/s). Of x 0.20–0.225, y −0.065 to −0.05 in 5 mm
+//   steps, (0.205, −0.06), (0.215, −0.06), (0.205, −0.055), (0.215, −0.055) and (0.20, −0.055) start and complete;
+//   (0.20, −0.055), (0.205, −0.055) and (0.205, −0.06) pass the ball 4.8–10.3 % slower than the curve (seed 7,
+//   > kSpeedTolerance). Beside the support foot ((0.15, −0.08)) the ball segment does not fit between the support
+//   sole and the kick ankle's roll limit (Unreachable).
+// - 80° inward: no ball starts: the strike-out point s1 must lie ≥ λ1 + 5 mm behind b along −d, i.e. almost
+//   straight outwards, which leaves the kick leg's reach disc in front of the toe and the ankle-roll strip beside
+//   the support foot (BallOutOfReach; docs/engine.md). They must be refused cleanly.
 const std::vector<DirectionCase>& directionCases() {
   static const std::vector<DirectionCase> cases = {
       {0.0, {{0.15, -0.09}, {0.16, -0.10}, {0.15, -0.10}, {0.16, -0.09}}, 4},
       {25.0, {{0.15, -0.08}, {0.155, -0.08}, {0.165, -0.08}, {0.17, -0.08}}, 4},
-      {50.0, {{0.15, -0.08}, {0.16, -0.08}, {0.15, -0.10}}, 0},
-      {80.0, {{0.15, -0.08}, {0.15, -0.10}}, 0},
+      {50.0, {{0.215, -0.06}, {0.215, -0.055}, {0.15, -0.08}}, 2},
+      {80.0, {{0.15, -0.08}, {0.15, -0.10}, {0.20, -0.05}}, 0},
   };
   return cases;
 }
@@ -145,6 +151,7 @@ TEST_CASE("kick engine: both balancers, both feet, a grid of balls and direction
             continue;
           }
           ++accepted;
+          CHECK(engine.steepKick() == (direction.degrees >= 40.0));
           const auto summary = kickdyn::runKick(engine, 7U);
           checkCompletedKick(summary, engine);
           completed += summary.status == Status::Ok && !summary.aborted ? 1 : 0;
@@ -249,6 +256,12 @@ TEST_CASE("kick engine: the kick foot never passes through the support foot", "[
     CHECK(engine.footClearance().distance >= 0.005);
     CHECK(engine.footClearance().distance <= brute + 1e-9);
     CHECK(engine.footClearance().distance >= brute - 0.0005 - 1e-9);
+    // A steep (50°) kick, whose follow-through and return pass the support foot's toe.
+    REQUIRE(engine.start(requestFor<double>(foot, 0.215, -0.06, 50.0)) == Status::Ok);
+    const double steep_brute = bruteForceClearance(engine);
+    CHECK(steep_brute >= 0.005 - 0.0005);
+    CHECK(engine.footClearance().distance >= 0.005);
+    CHECK(engine.footClearance().distance <= steep_brute + 1e-9);
   }
 }
 
@@ -395,10 +408,48 @@ TEST_CASE("kick engine: an unreachable demand aborts with Unreachable", "[engine
   CHECK((summary.status == Status::Unreachable || summary.status == Status::BalanceLost));
 }
 
+TEST_CASE("kick engine: steep inward kicks use the steep profile, capped speed, restored on refusal", "[engine]") {
+  for (const KickFoot foot : {KickFoot::Right, KickFoot::Left}) {
+    CAPTURE(foot == KickFoot::Left ? "left" : "right");
+    auto config = configFor<double>(BalancerKind::Preview, foot);
+    KickEngine<double> engine(config);
+    const double mirror = foot == KickFoot::Left ? -1.0 : 1.0;
+    // The threshold: 0.7 rad inwards; outwards (towards the kick-foot side) never steep.
+    CHECK_FALSE(engine.steepDirection(KickRequest<double>::directionFromDegrees(mirror * 25.0)));
+    CHECK(engine.steepDirection(KickRequest<double>::directionFromDegrees(mirror * 50.0)));
+    CHECK(engine.steepDirection(KickRequest<double>::directionFromDegrees(mirror * 0.71 * 180.0 / static_cast<double>(EIGEN_PI))));
+    CHECK_FALSE(engine.steepDirection(KickRequest<double>::directionFromDegrees(mirror * 0.69 * 180.0 / static_cast<double>(EIGEN_PI))));
+    CHECK_FALSE(engine.steepDirection(KickRequest<double>::directionFromDegrees(-mirror * 50.0)));
+    REQUIRE(engine.start(requestFor<double>(foot, kDefaultBall[0], kDefaultBall[1], 0.0)) == Status::Ok);
+    CHECK_FALSE(engine.steepKick());
+    CHECK(engine.trajectory().requestedSpeed() == Approx(1.0));
+    // A refused steep kick leaves the started kick's profile.
+    CHECK(engine.start(requestFor<double>(foot, 0.15, -0.08, 50.0)) != Status::Ok);
+    CHECK_FALSE(engine.steepKick());
+    REQUIRE(engine.start(requestFor<double>(foot, 0.215, -0.06, 50.0)) == Status::Ok);
+    CHECK(engine.steepKick());
+    CHECK(engine.trajectory().requestedSpeed() == Approx(config.steep.max_speed));
+    // The ZMP plan ends its shift at the steep profile's target.
+    const auto shifted = engine.demandedZmp(static_cast<Eigen::Index>(std::lround(engine.shiftDuration() / engine.cycleTime())) + 1);
+    CHECK(shifted.x() == Approx(config.steep.target_zmp_x).margin(1e-9));
+    // Without the profile the same ball is refused.
+    config.steep.enabled = false;
+    KickEngine<double> flat(config);
+    CHECK(flat.start(requestFor<double>(foot, 0.215, -0.06, 50.0)) != Status::Ok);
+    CHECK_FALSE(flat.steepKick());
+  }
+}
+
 TEST_CASE("kick engine: configuration is checked", "[engine]") {
   auto config = configFor<double>(BalancerKind::Preview, KickFoot::Right);
   config.shift_duration = -1.0;
   CHECK_THROWS_AS(KickEngine<double>(config), std::invalid_argument);
+  config = configFor<double>(BalancerKind::Preview, KickFoot::Right);
+  config.steep.max_speed = 0.0;
+  CHECK_THROWS_WITH(KickEngine<double>(config), Catch::Contains("steep.max_speed"));
+  config = configFor<double>(BalancerKind::Preview, KickFoot::Right);
+  config.ball_foot_clearance = -0.001;
+  CHECK_THROWS_WITH(KickEngine<double>(config), Catch::Contains("ball_foot_clearance"));
   config = configFor<double>(BalancerKind::Preview, KickFoot::Right);
   KickEngine<double> engine(config);
   CHECK(engine.start(requestFor<double>(KickFoot::Left, kDefaultBall[0], kDefaultBall[1], 0.0)) == Status::InvalidInput);

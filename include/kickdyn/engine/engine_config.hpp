@@ -67,6 +67,29 @@ inline const char* kickPhaseName(KickPhase phase) noexcept {
   return "unknown";
 }
 
+/// What start() changes for a steep inward kick, one whose direction points at least min_inward_angle from x
+/// towards the support leg (docs/engine.md, "Steep inward kicks"). With the kick foot flat (Wenk & Röfer 2014,
+/// Sect. 2) such a kick's ball segment runs mostly sideways, and beside the support foot it does not fit between the
+/// support sole and the kick ankle's roll limit; so the strike moves forward to the support foot's toe: the COM
+/// further forward and the torso leaned less (the kick hip 4.2 cm further forward),
+/// the ball segment as short as the ball allows, the foot slower (the spline's swing past s1 and s2 shrinks with v).
+/// kickdyn's choices, measured for the NAO (not the paper's).
+template <typename Scalar>
+struct SteepKickProfile {
+  bool enabled = true;
+  Scalar min_inward_angle = Scalar(0.7);  ///< [rad] (40.1°): 25° kicks keep the default profile, 50° kicks use this
+  /// λ1 = the ball radius (the foot meets the ball at r2), λ2 = 0 (r3 = b, the contact point at the ball's centre)
+  /// [m]; they replace geometry.lambda1/lambda2.
+  Scalar lambda1 = Scalar(0.05);
+  Scalar lambda2 = Scalar(0);
+  /// Replaces geometry.support_leg_margin [m]: s2 is pulled back to 80 mm beside the support sole origin, in front of
+  /// its toe; the foot-collision check (5 mm between the outlines) still holds for the whole curve.
+  Scalar support_leg_margin = Scalar(0.08);
+  Scalar target_zmp_x = Scalar(0.05);  ///< replaces target_zmp.x() [m] (the sole's front is at 0.0994 m)
+  Scalar torso_pitch = Scalar(0.15);   ///< replaces kick_torso_pitch [rad]
+  Scalar max_speed = Scalar(0.5);      ///< the request's foot speed v is capped at this [m/s]
+};
+
 template <typename Scalar>
 struct KickEngineConfig {
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
@@ -140,6 +163,7 @@ struct KickEngineConfig {
   /// the resting NAO sole's front is at x = 0.0994 m, so a 100 mm ball at x = 0.15 m is 0.6 mm in front of it
   /// (MuJoCo: such a ball stays put, one at x ≤ 0.14 m is pushed away before the kick, docs/simulation.md).
   Scalar ball_foot_clearance = Scalar(0.0005);
+  SteepKickProfile<Scalar> steep;  ///< steep inward kicks (50°); see SteepKickProfile
 };
 
 /// One cycle's sensor values. Create with KickEngine::makeSensorInput() (sized for the model).

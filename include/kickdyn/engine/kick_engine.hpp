@@ -123,10 +123,7 @@ class KickEngine {
     columns_.hip_roll = require(prefix + "HipRoll");
     columns_.ankle_roll = require(prefix + "AnkleRoll");
 
-    target_zmp_ = config.target_zmp;
-    if (support_side == nao::Side::Right) {
-      target_zmp_.y() = -target_zmp_.y();
-    }
+    useProfile(false);
     const Eigen::Index plan_cycles =
         cyclesOf(config.shift_duration + config.max_kick_duration + config.return_duration + config.settle_duration) +
         2;
@@ -169,7 +166,9 @@ class KickEngine {
   // ---- per-kick -------------------------------------------------------------------------------------------------
   /// Builds the kick-foot trajectory and the ZMP plan. The request's kick foot must be the engine's. Statuses: those
   /// of KickFootTrajectory::build(), DurationTooShort/InvalidInput for a T beyond max_kick_duration or a foot that
-  /// does not fit, BallOverlapsFoot for a ball on a foot (ballClearance()); then nothing changes. The engine must be
+  /// does not fit, BallOverlapsFoot for a ball on a foot (ballClearance()); then nothing changes. A steep inward kick
+  /// (steepDirection()) is built with config().steep: its λ1, λ2, support-leg margin, target ZMP x and forward lean,
+  /// and v capped at steep.max_speed (trajectory().requestedSpeed() is then the capped speed). The engine must be
   /// idle, done or aborted-and-settled.
   Status start(const KickRequest<Scalar>& request) noexcept {
     if (request.kick_foot != config_.kick_foot || !(request.duration <= config_.max_kick_duration) ||
@@ -180,11 +179,23 @@ class KickEngine {
     if (!(ball_clearance_ >= config_.ball_foot_clearance)) {
       return Status::BallOverlapsFoot;
     }
-    Status status = buildReachable(request);
+    // The kick's profile: the default, or that of a steep inward kick; restored if the kick is refused.
+    const bool previous_steep = steep_;
+    const Vector2 previous_target = target_zmp_;
+    const Scalar previous_pitch = torso_pitch_;
+    KickRequest<Scalar> kick = request;
+    useProfile(steepDirection(request.direction));
+    if (steep_) {
+      kick.speed = std::min(kick.speed, config_.steep.max_speed);
+    }
+    Status status = buildReachable(kick);
     if (status == Status::Ok) {
-      status = capSpeedByJointRates(request);
+      status = capSpeedByJointRates(kick);
     }
     if (status != Status::Ok) {
+      steep_ = previous_steep;
+      target_zmp_ = previous_target;
+      torso_pitch_ = previous_pitch;
       return status;
     }
     kick_duration_ = trajectory_.duration();
@@ -195,6 +206,14 @@ class KickEngine {
     return Status::Ok;
   }
 
+  /// The last started kick used config().steep (a steep inward kick; its v capped at steep.max_speed).
+  bool steepKick() const noexcept { return steep_; }
+  /// `direction` (support-sole frame, any length) points at least steep.min_inward_angle from x towards the support
+  /// leg, and the steep profile is enabled.
+  bool steepDirection(const Vector2& direction) const noexcept {
+    const Scalar inward = KickGeometry<Scalar>::inwardSign(config_.kick_foot) * direction.y();
+    return config_.steep.enabled && std::atan2(inward, direction.x()) >= config_.steep.min_inward_angle;
+  }
   /// How far the strike circle's centre was moved (along the kick direction) for the last started kick [m].
   Scalar strikeCircleShift() const noexcept { return strike_shift_; }
   /// After start() returned Unreachable: the kick-leg joint at (or within reach_joint_margin of) its limit, and when
@@ -346,6 +365,12 @@ class KickEngine {
     else if (!c.ball.valid()) problem = "the ball model needs positive masses, diameter, deceleration, e in [0, 1]";
     else if (!(c.ball_foot_clearance >= Scalar(0) && c.ball_foot_clearance <= Scalar(0.05))) problem = "ball_foot_clearance must be in [0, 0.05] m";
     else if (!c.target_zmp.allFinite()) problem = "target_zmp must be finite";
+    else if (!(c.steep.min_inward_angle > Scalar(0) && c.steep.min_inward_angle <= Scalar(EIGEN_PI))) problem = "steep.min_inward_angle must be in (0, pi] rad";
+    else if (!(c.steep.lambda1 >= Scalar(0) && c.steep.lambda2 >= Scalar(0) && c.steep.lambda1 + c.steep.lambda2 > Scalar(0) && positive(c.steep.lambda1 + c.steep.lambda2))) problem = "steep.lambda1, steep.lambda2 must be >= 0 with a positive sum";
+    else if (!(c.steep.support_leg_margin >= Scalar(0) && positive(c.steep.support_leg_margin + Scalar(1)))) problem = "steep.support_leg_margin must be >= 0";
+    else if (!std::isfinite(static_cast<double>(c.steep.target_zmp_x))) problem = "steep.target_zmp_x must be finite";
+    else if (!(c.steep.torso_pitch >= Scalar(0) && c.steep.torso_pitch <= Scalar(0.6))) problem = "steep.torso_pitch must be in [0, 0.6] rad";
+    else if (!positive(c.steep.max_speed)) problem = "steep.max_speed must be positive";
     else if (!c.geometry.plausible()) problem = "the kick geometry is implausible";
     if (!problem.empty()) {
       throw std::invalid_argument("KickEngine: " + problem);
@@ -415,6 +440,11 @@ class KickEngine {
   /// status, FeetCollide or Unreachable; then the last started kick stays as it was.
   Status buildReachable(const KickRequest<Scalar>& request) noexcept {
     KickGeometry<Scalar> geometry = config_.geometry;
+    if (steep_) {
+      geometry.lambda1 = config_.steep.lambda1;
+      geometry.lambda2 = config_.steep.lambda2;
+      geometry.support_leg_margin = config_.steep.support_leg_margin;
+    }
     // The posture of the kick phase: the COM IK's answer for the COM on the target ZMP, the torso leaned, the kick
     // foot at its start.
     predicted_ = stance_;
@@ -609,11 +639,24 @@ class KickEngine {
       plan_.col(k) = home + shiftFraction(static_cast<Scalar>(k) * dt_) * (target_zmp_ - home);
     }
   }
+  /// The target ZMP and forward lean of the default profile, or of config().steep.
+  void useProfile(bool steep) noexcept {
+    steep_ = steep;
+    target_zmp_ = config_.target_zmp;
+    if (config_.kick_foot == KickFoot::Left) {
+      target_zmp_.y() = -target_zmp_.y();  // a right support foot
+    }
+    torso_pitch_ = config_.kick_torso_pitch;
+    if (steep) {
+      target_zmp_.x() = config_.steep.target_zmp_x;
+      torso_pitch_ = config_.steep.torso_pitch;
+    }
+  }
   /// The torso orientation demanded: `fraction` of the forward lean and of the lean towards the support side.
   Eigen::Matrix<Scalar, 3, 3> leanedTorso(Scalar fraction) const noexcept {
     const Scalar towards_support = config_.kick_foot == KickFoot::Right ? Scalar(-1) : Scalar(1);  // about x
     return nao::detail::rotX(towards_support * fraction * config_.kick_torso_roll) *
-           nao::detail::rotY(fraction * config_.kick_torso_pitch);
+           nao::detail::rotY(fraction * torso_pitch_);
   }
   /// 0 in double support, 1 while the kick foot is up, cosine blends between (the ZMP plan and the torso lean).
   Scalar shiftFraction(Scalar t) const noexcept {
@@ -877,7 +920,9 @@ class KickEngine {
   KickFootTrajectory<Scalar> trajectory_;
   Polygon single_support_;
   Polygon double_support_;
-  Vector2 target_zmp_ = Vector2::Zero();
+  Vector2 target_zmp_ = Vector2::Zero();  // of the current kick's profile (useProfile())
+  Scalar torso_pitch_ = Scalar(0);        // forward lean of the current kick's profile [rad]
+  bool steep_ = false;
   Vector3 stance_com_ = Vector3::Zero();
   Eigen::Index kick_sole_link_ = 0;
   Eigen::Index torso_link_ = 0;
