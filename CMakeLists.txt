@@ -46,6 +46,19 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/kickdynConfig.cmake ${CMAKE_CURRENT_BI
 if(KICKDYN_BUILD_TESTS OR KICKDYN_BUILD_EXAMPLES OR KICKDYN_BUILD_BENCHMARKS)
   include(cmake/KickdynWarnings.cmake)
 endif()
+# kickdyn::precompiled_engine — the kick engine for double compiled once (src/precompiled_engine.cpp), for programs
+# that would each spend about 3 minutes of g++ -O2 on it; linking the target gives them KICKDYN_EXTERN_ENGINE_DOUBLE
+# (kick_engine.hpp). Built only for a program that links it: here nao_kick, nao_kick_sim, bench_kick_cycle and
+# test_sim, not the test programs with allocation proofs (every one of their files must see EIGEN_RUNTIME_NO_MALLOC,
+# tests/support/no_allocation.hpp). docs/integration.md ("Compile time") shows the same for a motion framework.
+add_library(kickdyn_precompiled_engine STATIC EXCLUDE_FROM_ALL src/precompiled_engine.cpp)
+add_library(kickdyn::precompiled_engine ALIAS kickdyn_precompiled_engine)
+target_link_libraries(kickdyn_precompiled_engine PUBLIC kickdyn)
+target_compile_definitions(kickdyn_precompiled_engine PUBLIC KICKDYN_EXTERN_ENGINE_DOUBLE)
+if(TARGET kickdyn_warnings)
+  target_link_libraries(kickdyn_precompiled_engine PRIVATE kickdyn_warnings)
+endif()
+
 if(KICKDYN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

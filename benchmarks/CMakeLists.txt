@@ -25,4 +25,4 @@ kickdyn_add_benchmark(bench_control bench_control.cpp)
 # --- bench_kinematics (engine issue) ---
 kickdyn_add_benchmark(bench_kinematics bench_kinematics.cpp)
 # --- bench_kick_cycle (engine issue) ---
-kickdyn_add_benchmark(bench_kick_cycle bench_kick_cycle.cpp)
+kickdyn_add_benchmark(bench_kick_cycle bench_kick_cycle.cpp LIBS kickdyn_precompiled_engine)

@@ -70,7 +70,7 @@ kickdyn_add_cli_test(cli_preview_control_no_preview "exactly one of --preview S 
 kickdyn_add_cli_test(cli_preview_control_bad_reference "cannot open reference file.*exit=2"
   sh -c "$<TARGET_FILE:preview_control> --dt 0.01 --zc 0.2 --steps 10 --reference no_such.csv 2>&1 || echo exit=$?")
 # --- nao_kick (engine issue) ---
-kickdyn_add_example(nao_kick nao_kick.cpp)
+kickdyn_add_example(nao_kick nao_kick.cpp LIBS kickdyn_precompiled_engine)
 # The default kick completes with either balancer and either foot; the JSON line has every key of the issue.
 set(nao_kick_json "{\"aborted\":false,\"balancer\":\"(preview|lqr)\",\"ball_contact_speed\":[0-9.e+-]+,\"cycles\":[0-9]+,\"duration_s\":[0-9.e+-]+,\"max_zmp_error_m\":[0-9.e+-]+,\"min_support_margin_m\":[0-9.e+-]+,\"status\":\"ok\"}\n")
 kickdyn_add_cli_test(cli_nao_kick_default "${nao_kick_json}csv-ok"
@@ -86,7 +86,7 @@ kickdyn_add_cli_test(cli_nao_kick_out_of_reach "\"status\":\"(ball_out_of_reach|
   sh -c "$<TARGET_FILE:nao_kick> --ball 0.4,-0.1 2>/dev/null || echo exit=$?")
 # --- nao_kick_sim (simulation issue): the closed loop in MuJoCo ---
 if(KICKDYN_HAS_SIM)
-  kickdyn_add_example(nao_kick_sim nao_kick_sim.cpp LIBS kickdyn::sim)
+  kickdyn_add_example(nao_kick_sim nao_kick_sim.cpp LIBS kickdyn::sim kickdyn_precompiled_engine)
   # --png renders through EGL (Mesa's software renderer needs no display); without EGL the option only says so.
   find_package(OpenGL QUIET COMPONENTS EGL)
   if(OpenGL_EGL_FOUND)

@@ -55,5 +55,5 @@ kickdyn_add_test(test_engine test_engine_allocation.cpp test_kinematics_allocati
   test_com_ik.cpp test_kick_engine.cpp test_kick_engine_estimation.cpp)
 # --- simulation (closed loop in MuJoCo): label "sim" ---
 if(KICKDYN_HAS_SIM)
-  kickdyn_add_test(test_sim test_sim.cpp LIBS kickdyn::sim LABELS sim)
+  kickdyn_add_test(test_sim test_sim.cpp LIBS kickdyn::sim kickdyn_precompiled_engine LABELS sim)
 endif()

@@ -53,103 +53,7 @@ class KickEngine {
   using Polygon = SupportPolygon<Scalar>;
 
   /// Throws std::invalid_argument naming the bad value.
-  explicit KickEngine(const KickEngineConfig<Scalar>& config)
-      : config_(validated(config)),
-        description_(nao::description(config.version)),
-        model_(description_, config.kick_foot == KickFoot::Right ? "l_sole" : "r_sole"),
-        workspace_(model_),
-        geometry_(config.geometry.forFoot(config.kick_foot)),
-        dt_(static_cast<Scalar>(nao::timing(config.version).motion_cycle)),
-        delay_(nao::timing(config.version).command_delay_cycles),
-        ik_(description_, model_, ikSettings(config)),
-        preview_(previewParameters(config, dt_, Scalar(0.2))),
-        lqr_(lqrParameters(config, dt_)),
-        derivatives_(model_),
-        estimator_(model_, estimatorConfig(config, model_, description_)) {
-    const Eigen::Index n = model_.numCoordinates();
-    stance_ = VectorX::Zero(n);
-    lower_ = VectorX::Zero(n);
-    upper_ = VectorX::Zero(n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const JointDescription* joint = description_.findJoint(model_.coordinateName(i));
-      lower_(i) = joint != nullptr ? static_cast<Scalar>(joint->lower) : Scalar(-EIGEN_PI);
-      upper_(i) = joint != nullptr ? static_cast<Scalar>(joint->upper) : Scalar(EIGEN_PI);
-    }
-    // Kick stance: both legs bent alike so that the hips are geometry.support_hip.z above the soles, feet flat and
-    // parallel, a hip distance apart (the trajectory's start), arms down at the sides, torso upright.
-    const Scalar leg_drop = geometry_.support_hip.z() - static_cast<Scalar>(nao::dimensions::foot_height);
-    const Scalar bend = std::acos(std::min(Scalar(1), leg_drop / static_cast<Scalar>(nao::dimensions::thigh_length +
-                                                                                       nao::dimensions::tibia_length)));
-    for (const char* side : {"L", "R"}) {
-      const std::string s(side);
-      set(stance_, s + "HipPitch", -bend);
-      set(stance_, s + "KneePitch", Scalar(2) * bend);
-      set(stance_, s + "AnklePitch", -bend);
-      set(stance_, s + "ShoulderPitch", Scalar(1.4));
-      set(stance_, s + "ShoulderRoll", s == "L" ? Scalar(0.2) : Scalar(-0.2));
-    }
-    // Joints whose range excludes 0 (the elbow rolls) start at their nearest limit.
-    stance_ = stance_.cwiseMax(lower_).cwiseMin(upper_);
-    computeForwardKinematics(model_, workspace_, stance_);
-    stance_com_ = centerOfMass(model_, workspace_);
-    kick_sole_link_ = model_.requireLink(config.kick_foot == KickFoot::Right ? "r_sole" : "l_sole");
-    torso_link_ = model_.requireLink("torso");
-    preview_ = PreviewController<Scalar>(previewParameters(config, dt_, stance_com_.z()));
-
-    const nao::Side support_side = config.kick_foot == KickFoot::Right ? nao::Side::Left : nao::Side::Right;
-    const nao::Side kick_side = support_side == nao::Side::Left ? nao::Side::Right : nao::Side::Left;
-    const auto support_outline = nao::soleOutline<Scalar>(support_side);
-    const auto kick_outline = nao::soleOutline<Scalar>(kick_side);
-    std::array<Vector2, 2 * nao::sole_outline_size> both;
-    for (std::size_t i = 0; i < nao::sole_outline_size; ++i) {
-      both[i] = support_outline[i];
-      both[nao::sole_outline_size + i] = kick_outline[i] + geometry_.start.template head<2>();
-    }
-    single_support_ = Polygon::convexHull(support_outline);
-    double_support_ = Polygon::convexHull(both);
-
-    const std::string prefix = support_side == nao::Side::Left ? "L" : "R";
-    // HipYawPitch: one coordinate for both legs (the coupled joint), whichever joint's name it carries.
-    const auto yaw_pitch_body = model_.bodyOfJoint(prefix + "HipYawPitch");
-    if (!yaw_pitch_body) {
-      throw std::invalid_argument("KickEngine: the model has no joint '" + prefix + "HipYawPitch'");
-    }
-    kick_columns_[0] = model_.body(*yaw_pitch_body).coordinate;
-    for (std::size_t j = 1; j < 6; ++j) {
-      kick_columns_[j] = require(ik_.kickLeg().jointNames()[j]);
-    }
-    columns_.hip_pitch = require(prefix + "HipPitch");
-    columns_.ankle_pitch = require(prefix + "AnklePitch");
-    columns_.hip_roll = require(prefix + "HipRoll");
-    columns_.ankle_roll = require(prefix + "AnkleRoll");
-
-    useProfile(false);
-    const Eigen::Index plan_cycles =
-        cyclesOf(config.shift_duration + config.max_kick_duration + config.return_duration + config.settle_duration) +
-        2;
-    plan_.setZero(2, plan_cycles);
-    ring_.setZero(n, delay_ + 3);
-    offset_ = VectorX::Zero(n);
-    nominal_ = stance_;
-    command_ = stance_;
-    abort_from_ = stance_;
-    estimate_q_ = stance_;
-    predicted_ = stance_;
-    reach_q_ = stance_;
-    estimate_qd_ = VectorX::Zero(n);
-    estimate_qdd_ = VectorX::Zero(n);
-    velocity_limit_ = VectorX::Zero(n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const JointDescription* joint = description_.findJoint(model_.coordinateName(i));
-      const double limit = joint != nullptr ? joint->velocity_limit : std::numeric_limits<double>::infinity();
-      velocity_limit_(i) = static_cast<Scalar>(std::min(limit, static_cast<double>(std::numeric_limits<Scalar>::max())));
-    }
-    max_command_step_ = config_.command_rate_scale * dt_ * velocity_limit_;
-    rate_q_ = stance_;
-    rate_previous_ = stance_;
-    unmeasured_ = VectorX::Constant(n, std::numeric_limits<Scalar>::quiet_NaN());
-    resetToStance();
-  }
+  explicit KickEngine(const KickEngineConfig<Scalar>& config);
 
   // ---- configuration-time helpers -------------------------------------------------------------------------------
   SensorInput<Scalar> makeSensorInput() const {
@@ -170,41 +74,7 @@ class KickEngine {
   /// (steepDirection()) is built with config().steep: its λ1, λ2, support-leg margin, target ZMP x and forward lean,
   /// and v capped at steep.max_speed (trajectory().requestedSpeed() is then the capped speed). The engine must be
   /// idle, done or aborted-and-settled.
-  Status start(const KickRequest<Scalar>& request) noexcept {
-    if (request.kick_foot != config_.kick_foot || !(request.duration <= config_.max_kick_duration) ||
-        !request.ball.allFinite()) {
-      return Status::InvalidInput;
-    }
-    ball_clearance_ = ballClearanceOf(request.ball);
-    if (!(ball_clearance_ >= config_.ball_foot_clearance)) {
-      return Status::BallOverlapsFoot;
-    }
-    // The kick's profile: the default, or that of a steep inward kick; restored if the kick is refused.
-    const bool previous_steep = steep_;
-    const Vector2 previous_target = target_zmp_;
-    const Scalar previous_pitch = torso_pitch_;
-    KickRequest<Scalar> kick = request;
-    useProfile(steepDirection(request.direction));
-    if (steep_) {
-      kick.speed = std::min(kick.speed, config_.steep.max_speed);
-    }
-    Status status = buildReachable(kick);
-    if (status == Status::Ok) {
-      status = capSpeedByJointRates(kick);
-    }
-    if (status != Status::Ok) {
-      steep_ = previous_steep;
-      target_zmp_ = previous_target;
-      torso_pitch_ = previous_pitch;
-      return status;
-    }
-    kick_duration_ = trajectory_.duration();
-    buildPlan();
-    resetToStance();
-    phase_ = KickPhase::ShiftZmp;
-    cycle_ = 0;
-    return Status::Ok;
-  }
+  Status start(const KickRequest<Scalar>& request) noexcept;
 
   /// The last started kick used config().steep (a steep inward kick; its v capped at steep.max_speed).
   bool steepKick() const noexcept { return steep_; }
@@ -247,50 +117,13 @@ class KickEngine {
 
   /// start() with the foot speed from a desired ball distance or speed (kick_strength.hpp); request.speed is
   /// replaced, and the trajectory caps it at the reach limit (trajectory().speed()).
-  Status start(KickRequest<Scalar> request, const KickStrength<Scalar>& strength) noexcept {
-    Scalar speed = Scalar(0);
-    const Status status = footSpeedForStrength(config_.ball, strength, speed);
-    if (status != Status::Ok) {
-      return status;
-    }
-    request.speed = speed;
-    return start(request);
-  }
+  Status start(KickRequest<Scalar> request, const KickStrength<Scalar>& strength) noexcept;
 
   // ---- per-cycle ------------------------------------------------------------------------------------------------
   /// One motion cycle. Returns Ok, SensorRejected (input ignored, the estimate holds, commands still valid),
   /// BalanceLost / Unreachable (sticky: the engine moves to the safe stance and stays aborted until the next
   /// start()). The commands are always finite and within the joint limits.
-  Status update(const SensorInput<Scalar>& input, JointCommands<Scalar>& commands) noexcept {
-    const Eigen::Index n = model_.numCoordinates();
-    if (commands.angles.size() != n) {
-      return Status::DimensionMismatch;
-    }
-    const bool accepted = acceptable(input);
-    estimate(input, accepted);
-    Status status = accepted && !estimator_rejected_ ? Status::Ok : Status::SensorRejected;
-
-    telemetry_.time = static_cast<Scalar>(cycle_) * dt_;
-    if (phase_ == KickPhase::Abort) {
-      abortStep();
-    } else if (phase_ != KickPhase::Idle) {
-      const Status control = controlStep(accepted ? input.gyro : Vector3::Zero());
-      if (control != Status::Ok) {
-        abort(control);
-        abortStep();
-      }
-    }
-    if (phase_ == KickPhase::Abort) {
-      status = abort_status_;
-    }
-    telemetry_.phase = phase_;
-    command_ = command_.cwiseMax(lower_).cwiseMin(upper_);
-    limitCommandRates();
-    pushCommand(command_);
-    commands.angles = command_;
-    ++cycle_;
-    return status;
-  }
+  Status update(const SensorInput<Scalar>& input, JointCommands<Scalar>& commands) noexcept;
 
   // ---- state ----------------------------------------------------------------------------------------------------
   KickPhase phase() const noexcept { return phase_; }
@@ -964,5 +797,195 @@ class KickEngine {
   int outside_count_ = 0;
   KickTelemetry<Scalar> telemetry_;
 };
+
+template <typename Scalar>
+KickEngine<Scalar>::KickEngine(const KickEngineConfig<Scalar>& config)
+    : config_(validated(config)),
+      description_(nao::description(config.version)),
+      model_(description_, config.kick_foot == KickFoot::Right ? "l_sole" : "r_sole"),
+      workspace_(model_),
+      geometry_(config.geometry.forFoot(config.kick_foot)),
+      dt_(static_cast<Scalar>(nao::timing(config.version).motion_cycle)),
+      delay_(nao::timing(config.version).command_delay_cycles),
+      ik_(description_, model_, ikSettings(config)),
+      preview_(previewParameters(config, dt_, Scalar(0.2))),
+      lqr_(lqrParameters(config, dt_)),
+      derivatives_(model_),
+      estimator_(model_, estimatorConfig(config, model_, description_)) {
+  const Eigen::Index n = model_.numCoordinates();
+  stance_ = VectorX::Zero(n);
+  lower_ = VectorX::Zero(n);
+  upper_ = VectorX::Zero(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const JointDescription* joint = description_.findJoint(model_.coordinateName(i));
+    lower_(i) = joint != nullptr ? static_cast<Scalar>(joint->lower) : Scalar(-EIGEN_PI);
+    upper_(i) = joint != nullptr ? static_cast<Scalar>(joint->upper) : Scalar(EIGEN_PI);
+  }
+  // Kick stance: both legs bent alike so that the hips are geometry.support_hip.z above the soles, feet flat and
+  // parallel, a hip distance apart (the trajectory's start), arms down at the sides, torso upright.
+  const Scalar leg_drop = geometry_.support_hip.z() - static_cast<Scalar>(nao::dimensions::foot_height);
+  const Scalar bend = std::acos(std::min(Scalar(1), leg_drop / static_cast<Scalar>(nao::dimensions::thigh_length +
+                                                                                     nao::dimensions::tibia_length)));
+  for (const char* side : {"L", "R"}) {
+    const std::string s(side);
+    set(stance_, s + "HipPitch", -bend);
+    set(stance_, s + "KneePitch", Scalar(2) * bend);
+    set(stance_, s + "AnklePitch", -bend);
+    set(stance_, s + "ShoulderPitch", Scalar(1.4));
+    set(stance_, s + "ShoulderRoll", s == "L" ? Scalar(0.2) : Scalar(-0.2));
+  }
+  // Joints whose range excludes 0 (the elbow rolls) start at their nearest limit.
+  stance_ = stance_.cwiseMax(lower_).cwiseMin(upper_);
+  computeForwardKinematics(model_, workspace_, stance_);
+  stance_com_ = centerOfMass(model_, workspace_);
+  kick_sole_link_ = model_.requireLink(config.kick_foot == KickFoot::Right ? "r_sole" : "l_sole");
+  torso_link_ = model_.requireLink("torso");
+  preview_ = PreviewController<Scalar>(previewParameters(config, dt_, stance_com_.z()));
+
+  const nao::Side support_side = config.kick_foot == KickFoot::Right ? nao::Side::Left : nao::Side::Right;
+  const nao::Side kick_side = support_side == nao::Side::Left ? nao::Side::Right : nao::Side::Left;
+  const auto support_outline = nao::soleOutline<Scalar>(support_side);
+  const auto kick_outline = nao::soleOutline<Scalar>(kick_side);
+  std::array<Vector2, 2 * nao::sole_outline_size> both;
+  for (std::size_t i = 0; i < nao::sole_outline_size; ++i) {
+    both[i] = support_outline[i];
+    both[nao::sole_outline_size + i] = kick_outline[i] + geometry_.start.template head<2>();
+  }
+  single_support_ = Polygon::convexHull(support_outline);
+  double_support_ = Polygon::convexHull(both);
+
+  const std::string prefix = support_side == nao::Side::Left ? "L" : "R";
+  // HipYawPitch: one coordinate for both legs (the coupled joint), whichever joint's name it carries.
+  const auto yaw_pitch_body = model_.bodyOfJoint(prefix + "HipYawPitch");
+  if (!yaw_pitch_body) {
+    throw std::invalid_argument("KickEngine: the model has no joint '" + prefix + "HipYawPitch'");
+  }
+  kick_columns_[0] = model_.body(*yaw_pitch_body).coordinate;
+  for (std::size_t j = 1; j < 6; ++j) {
+    kick_columns_[j] = require(ik_.kickLeg().jointNames()[j]);
+  }
+  columns_.hip_pitch = require(prefix + "HipPitch");
+  columns_.ankle_pitch = require(prefix + "AnklePitch");
+  columns_.hip_roll = require(prefix + "HipRoll");
+  columns_.ankle_roll = require(prefix + "AnkleRoll");
+
+  useProfile(false);
+  const Eigen::Index plan_cycles =
+      cyclesOf(config.shift_duration + config.max_kick_duration + config.return_duration + config.settle_duration) +
+      2;
+  plan_.setZero(2, plan_cycles);
+  ring_.setZero(n, delay_ + 3);
+  offset_ = VectorX::Zero(n);
+  nominal_ = stance_;
+  command_ = stance_;
+  abort_from_ = stance_;
+  estimate_q_ = stance_;
+  predicted_ = stance_;
+  reach_q_ = stance_;
+  estimate_qd_ = VectorX::Zero(n);
+  estimate_qdd_ = VectorX::Zero(n);
+  velocity_limit_ = VectorX::Zero(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const JointDescription* joint = description_.findJoint(model_.coordinateName(i));
+    const double limit = joint != nullptr ? joint->velocity_limit : std::numeric_limits<double>::infinity();
+    velocity_limit_(i) = static_cast<Scalar>(std::min(limit, static_cast<double>(std::numeric_limits<Scalar>::max())));
+  }
+  max_command_step_ = config_.command_rate_scale * dt_ * velocity_limit_;
+  rate_q_ = stance_;
+  rate_previous_ = stance_;
+  unmeasured_ = VectorX::Constant(n, std::numeric_limits<Scalar>::quiet_NaN());
+  resetToStance();
+}
+
+template <typename Scalar>
+Status KickEngine<Scalar>::start(const KickRequest<Scalar>& request) noexcept {
+  if (request.kick_foot != config_.kick_foot || !(request.duration <= config_.max_kick_duration) ||
+      !request.ball.allFinite()) {
+    return Status::InvalidInput;
+  }
+  ball_clearance_ = ballClearanceOf(request.ball);
+  if (!(ball_clearance_ >= config_.ball_foot_clearance)) {
+    return Status::BallOverlapsFoot;
+  }
+  // The kick's profile: the default, or that of a steep inward kick; restored if the kick is refused.
+  const bool previous_steep = steep_;
+  const Vector2 previous_target = target_zmp_;
+  const Scalar previous_pitch = torso_pitch_;
+  KickRequest<Scalar> kick = request;
+  useProfile(steepDirection(request.direction));
+  if (steep_) {
+    kick.speed = std::min(kick.speed, config_.steep.max_speed);
+  }
+  Status status = buildReachable(kick);
+  if (status == Status::Ok) {
+    status = capSpeedByJointRates(kick);
+  }
+  if (status != Status::Ok) {
+    steep_ = previous_steep;
+    target_zmp_ = previous_target;
+    torso_pitch_ = previous_pitch;
+    return status;
+  }
+  kick_duration_ = trajectory_.duration();
+  buildPlan();
+  resetToStance();
+  phase_ = KickPhase::ShiftZmp;
+  cycle_ = 0;
+  return Status::Ok;
+}
+
+template <typename Scalar>
+Status KickEngine<Scalar>::start(KickRequest<Scalar> request, const KickStrength<Scalar>& strength) noexcept {
+  Scalar speed = Scalar(0);
+  const Status status = footSpeedForStrength(config_.ball, strength, speed);
+  if (status != Status::Ok) {
+    return status;
+  }
+  request.speed = speed;
+  return start(request);
+}
+
+template <typename Scalar>
+Status KickEngine<Scalar>::update(const SensorInput<Scalar>& input, JointCommands<Scalar>& commands) noexcept {
+  const Eigen::Index n = model_.numCoordinates();
+  if (commands.angles.size() != n) {
+    return Status::DimensionMismatch;
+  }
+  const bool accepted = acceptable(input);
+  estimate(input, accepted);
+  Status status = accepted && !estimator_rejected_ ? Status::Ok : Status::SensorRejected;
+
+  telemetry_.time = static_cast<Scalar>(cycle_) * dt_;
+  if (phase_ == KickPhase::Abort) {
+    abortStep();
+  } else if (phase_ != KickPhase::Idle) {
+    const Status control = controlStep(accepted ? input.gyro : Vector3::Zero());
+    if (control != Status::Ok) {
+      abort(control);
+      abortStep();
+    }
+  }
+  if (phase_ == KickPhase::Abort) {
+    status = abort_status_;
+  }
+  telemetry_.phase = phase_;
+  command_ = command_.cwiseMax(lower_).cwiseMin(upper_);
+  limitCommandRates();
+  pushCommand(command_);
+  commands.angles = command_;
+  ++cycle_;
+  return status;
+}
+
+// A program that compiles the engine once, in one of its files (`template class kickdyn::KickEngine<double>;`, as
+// src/precompiled_engine.cpp does for kickdyn's own programs), defines KICKDYN_EXTERN_ENGINE_DOUBLE (or _FLOAT) for
+// all its other files: they then take the constructor, start() and update() from there instead of compiling them
+// again, about 3 minutes of g++ -O2 each (docs/integration.md, "Compile time").
+#ifdef KICKDYN_EXTERN_ENGINE_DOUBLE
+extern template class KickEngine<double>;
+#endif
+#ifdef KICKDYN_EXTERN_ENGINE_FLOAT
+extern template class KickEngine<float>;
+#endif
 
 }  // namespace kickdyn

@@ -190,4 +190,13 @@ KickRunSummary<Scalar> runKick(KickEngine<Scalar>& engine, unsigned seed, KickRu
   return summary;
 }
 
+// Compiled once with the engine where a program says so (kick_engine.hpp, KICKDYN_EXTERN_ENGINE_*).
+#ifdef KICKDYN_EXTERN_ENGINE_DOUBLE
+extern template KickRunSummary<double> runKick(KickEngine<double>&, unsigned, KickRunLog<double>*,
+                                               SensorTamper<double>);
+#endif
+#ifdef KICKDYN_EXTERN_ENGINE_FLOAT
+extern template KickRunSummary<float> runKick(KickEngine<float>&, unsigned, KickRunLog<float>*, SensorTamper<float>);
+#endif
+
 }  // namespace kickdyn
