@@ -8,10 +8,10 @@
 // so the repetitions walk through consecutive cycles of complete kicks (shift, kick, return; restarted when done).
 // The aggregates over the repetitions are therefore the per-cycle distribution: median, p99 and max.
 //
-// Two clocks: the named cases time update() with the framework's PauseTiming()/ResumeTiming() around the plant
-// (as measured since the cases exist; the pauses' own clock reads, a process-CPU-time system call among them, fall
-// partly into the timed region); the ...ManualTime cases time exactly the update() call with std::chrono's
-// steady_clock (UseManualTime: the "Time" column is that wall time, "CPU" is meaningless there).
+// The clock: every case times exactly the update() call with std::chrono's steady_clock (UseManualTime: the "Time"
+// column is that wall time, "CPU" is meaningless there). Until 2026-12-14 22:00 UTC the cases paused the framework's
+// timer around the plant instead (PauseTiming()/ResumeTiming()), whose own clock reads, a process-CPU-time system
+// call among them, fell partly into the timed region; BM_KickCycleHarnessOnly measures that harness alone.
 // Run: bench_kick_cycle --benchmark_report_aggregates_only=true
 #include "kickdyn/engine/kick_engine.hpp"
 #include "kickdyn/engine/simulated_plant.hpp"
@@ -71,20 +71,15 @@ void restartWhenDone(Rig& rig) {
   }
 }
 
-// `timed_update` false: the same loop with update() moved out of the timed region (BM_KickCycleHarnessOnly), i.e.
-// what the pauses themselves leave in the named cases' figures.
-void runCycle(benchmark::State& state, Rig& rig, bool timed_update = true) {
+// The former PauseTiming() loop with update() moved out of the timed region: what the pauses themselves added to
+// the figures before 2026-12-14 22:00 UTC.
+void runHarnessOnly(benchmark::State& state, Rig& rig) {
   for (auto _ : state) {
     state.PauseTiming();
     restartWhenDone(rig);
     rig.plant->sense(rig.input);
-    if (!timed_update) {
-      benchmark::DoNotOptimize(rig.engine.update(rig.input, rig.commands));
-    }
+    benchmark::DoNotOptimize(rig.engine.update(rig.input, rig.commands));
     state.ResumeTiming();
-    if (timed_update) {
-      benchmark::DoNotOptimize(rig.engine.update(rig.input, rig.commands));
-    }
     state.PauseTiming();
     rig.plant->step(rig.commands);
     state.ResumeTiming();
@@ -92,7 +87,7 @@ void runCycle(benchmark::State& state, Rig& rig, bool timed_update = true) {
 }
 
 // The plant and the restarts outside any timing; each repetition reports the wall time of its update() alone.
-void runCycleManualTime(benchmark::State& state, Rig& rig) {
+void runCycle(benchmark::State& state, Rig& rig) {
   for (auto _ : state) {
     restartWhenDone(rig);
     rig.plant->sense(rig.input);
@@ -123,15 +118,7 @@ void BM_KickCycleLqrDelayedCommand(benchmark::State& state) {
 
 void BM_KickCycleHarnessOnly(benchmark::State& state) {
   static Rig rig(kickdyn::BalancerKind::Preview);
-  runCycle(state, rig, false);
-}
-void BM_KickCyclePreviewManualTime(benchmark::State& state) {
-  static Rig rig(kickdyn::BalancerKind::Preview);
-  runCycleManualTime(state, rig);
-}
-void BM_KickCycleLqrManualTime(benchmark::State& state) {
-  static Rig rig(kickdyn::BalancerKind::Lqr);
-  runCycleManualTime(state, rig);
+  runHarnessOnly(state, rig);
 }
 
 }  // namespace
@@ -139,24 +126,28 @@ void BM_KickCycleLqrManualTime(benchmark::State& state) {
 // 600 single-cycle repetitions ≈ two complete kicks of about 300 cycles each.
 BENCHMARK(BM_KickCyclePreview)
     ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
     ->Iterations(1)
     ->Repetitions(600)
     ->ComputeStatistics("p99", p99Of)
     ->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_KickCycleLqr)
     ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
     ->Iterations(1)
     ->Repetitions(600)
     ->ComputeStatistics("p99", p99Of)
     ->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_KickCyclePreviewDelayedCommand)
     ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
     ->Iterations(1)
     ->Repetitions(600)
     ->ComputeStatistics("p99", p99Of)
     ->ComputeStatistics("max", maxOf);
 BENCHMARK(BM_KickCycleLqrDelayedCommand)
     ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
     ->Iterations(1)
     ->Repetitions(600)
     ->ComputeStatistics("p99", p99Of)
@@ -164,20 +155,6 @@ BENCHMARK(BM_KickCycleLqrDelayedCommand)
 
 BENCHMARK(BM_KickCycleHarnessOnly)
     ->Unit(benchmark::kMicrosecond)
-    ->Iterations(1)
-    ->Repetitions(600)
-    ->ComputeStatistics("p99", p99Of)
-    ->ComputeStatistics("max", maxOf);
-BENCHMARK(BM_KickCyclePreviewManualTime)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseManualTime()
-    ->Iterations(1)
-    ->Repetitions(600)
-    ->ComputeStatistics("p99", p99Of)
-    ->ComputeStatistics("max", maxOf);
-BENCHMARK(BM_KickCycleLqrManualTime)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseManualTime()
     ->Iterations(1)
     ->Repetitions(600)
     ->ComputeStatistics("p99", p99Of)
