@@ -121,43 +121,21 @@ void BM_KickCycleHarnessOnly(benchmark::State& state) {
   runHarnessOnly(state, rig);
 }
 
+// 600 single-cycle repetitions ≈ two complete kicks of about 300 cycles each; median, p99 and max over them.
+void cycleSamples(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMicrosecond)
+      ->Iterations(1)
+      ->Repetitions(600)
+      ->ComputeStatistics("p99", p99Of)
+      ->ComputeStatistics("max", maxOf);
+}
+
 }  // namespace
 
-// 600 single-cycle repetitions ≈ two complete kicks of about 300 cycles each.
-BENCHMARK(BM_KickCyclePreview)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseManualTime()
-    ->Iterations(1)
-    ->Repetitions(600)
-    ->ComputeStatistics("p99", p99Of)
-    ->ComputeStatistics("max", maxOf);
-BENCHMARK(BM_KickCycleLqr)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseManualTime()
-    ->Iterations(1)
-    ->Repetitions(600)
-    ->ComputeStatistics("p99", p99Of)
-    ->ComputeStatistics("max", maxOf);
-BENCHMARK(BM_KickCyclePreviewDelayedCommand)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseManualTime()
-    ->Iterations(1)
-    ->Repetitions(600)
-    ->ComputeStatistics("p99", p99Of)
-    ->ComputeStatistics("max", maxOf);
-BENCHMARK(BM_KickCycleLqrDelayedCommand)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseManualTime()
-    ->Iterations(1)
-    ->Repetitions(600)
-    ->ComputeStatistics("p99", p99Of)
-    ->ComputeStatistics("max", maxOf);
-
-BENCHMARK(BM_KickCycleHarnessOnly)
-    ->Unit(benchmark::kMicrosecond)
-    ->Iterations(1)
-    ->Repetitions(600)
-    ->ComputeStatistics("p99", p99Of)
-    ->ComputeStatistics("max", maxOf);
+BENCHMARK(BM_KickCyclePreview)->UseManualTime()->Apply(cycleSamples);
+BENCHMARK(BM_KickCycleLqr)->UseManualTime()->Apply(cycleSamples);
+BENCHMARK(BM_KickCyclePreviewDelayedCommand)->UseManualTime()->Apply(cycleSamples);
+BENCHMARK(BM_KickCycleLqrDelayedCommand)->UseManualTime()->Apply(cycleSamples);
+BENCHMARK(BM_KickCycleHarnessOnly)->Apply(cycleSamples);
 
 BENCHMARK_MAIN();
