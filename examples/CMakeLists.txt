@@ -84,6 +84,9 @@ kickdyn_add_cli_test(cli_nao_kick_bad_ball "--ball must be X,Y.*exit=2"
 # A ball the kick leg cannot reach is refused with a status and exit 2.
 kickdyn_add_cli_test(cli_nao_kick_out_of_reach "\"status\":\"(ball_out_of_reach|unreachable|direction_into_support_leg)\".*exit=2"
   sh -c "$<TARGET_FILE:nao_kick> --ball 0.4,-0.1 2>/dev/null || echo exit=$?")
+# A ball on a resting foot is refused with its clearance and exit 2.
+kickdyn_add_cli_test(cli_nao_kick_ball_on_foot "\"message\":\"the ball's disc overlaps a resting foot's sole by [0-9.]+ mm.*\"status\":\"ball_overlaps_foot\".*exit=2"
+  sh -c "$<TARGET_FILE:nao_kick> --ball 0.12,-0.09 2>/dev/null || echo exit=$?")
 # --- nao_kick_sim (simulation issue): the closed loop in MuJoCo ---
 if(KICKDYN_HAS_SIM)
   kickdyn_add_example(nao_kick_sim nao_kick_sim.cpp LIBS kickdyn::sim kickdyn_precompiled_engine)

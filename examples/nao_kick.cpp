@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -119,6 +120,15 @@ int main(int argc, char** argv) {
       if (started == kickdyn::Status::Unreachable && engine.reachFailureJoint() != nullptr) {
         message = std::string("the kick leg cannot follow the trajectory: ") + engine.reachFailureJoint() +
                   " at its limit at t = " + std::to_string(engine.reachFailureTime()) + " s of the kick";
+      } else if (started == kickdyn::Status::BallOverlapsFoot) {
+        const double clearance_mm = engine.ballClearance() * 1000.0;
+        std::ostringstream text;
+        text.precision(1);
+        text << std::fixed << "the ball's disc "
+             << (clearance_mm < 0.0 ? "overlaps a resting foot's sole by " : "is only ")
+             << std::abs(clearance_mm) << (clearance_mm < 0.0 ? " mm" : " mm from a resting foot's sole")
+             << " (" << engine.config().ball_foot_clearance * 1000.0 << " mm clearance needed)";
+        message = text.str();
       }
       return refuse(std::string(kickdyn::statusName(started)), message);
     }
