@@ -78,6 +78,32 @@ TEMPLATE_TEST_CASE("centripetal kick timing follows the rule", "[timing]", float
     CHECK(kickdyn::centripetalKickTiming(repeated, Scalar(5), Scalar(1), parameters, knots) ==
           Status::KnotsNotIncreasing);
   }
+  SECTION("stretched segments: each Δi of the rule times its factor, the knots end at their sum") {
+    const double T = 0.9;
+    const double v = 1.0;
+    Eigen::Matrix<Scalar, 6, 1> plain;
+    REQUIRE(kickdyn::centripetalKickTiming(kickPoints<Scalar>(), Scalar(T), Scalar(v), parameters, plain) ==
+            Status::Ok);
+    const double factors[5] = {1.5, 1.25, 1.0, 2.0, 1.1};
+    for (int i = 0; i < 5; ++i) parameters.segment_stretch(i) = static_cast<Scalar>(factors[i]);
+    Eigen::Matrix<Scalar, 6, 1> knots;
+    REQUIRE(kickdyn::centripetalKickTiming(kickPoints<Scalar>(), Scalar(T), Scalar(v), parameters, knots) ==
+            Status::Ok);
+    double end = 0;
+    for (int i = 0; i < 5; ++i) {
+      const double rule = static_cast<double>(plain(i + 1) - plain(i));
+      CHECK(static_cast<double>(knots(i + 1) - knots(i)) == Approx(factors[i] * rule).margin(tol));
+      end += factors[i] * rule;
+    }
+    CHECK(static_cast<double>(knots(5)) == Approx(end).margin(tol));
+    CHECK(static_cast<double>(knots(3) - knots(2)) == Approx(0.11 / v).margin(tol));  // the ball segment kept
+    parameters.segment_stretch(3) = Scalar(0);
+    CHECK(kickdyn::centripetalKickTiming(kickPoints<Scalar>(), Scalar(T), Scalar(v), parameters, knots) ==
+          Status::InvalidInput);
+    parameters.segment_stretch(3) = std::numeric_limits<Scalar>::infinity();
+    CHECK(kickdyn::centripetalKickTiming(kickPoints<Scalar>(), Scalar(T), Scalar(v), parameters, knots) ==
+          Status::InvalidInput);
+  }
   SECTION("minimumTimingSpeed is where the rest reaches zero") {
     for (double cap : {1.0 / 3.0, 0.05, 1e30}) {
       parameters.return_cap_fraction = static_cast<Scalar>(cap);

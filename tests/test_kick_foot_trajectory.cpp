@@ -414,3 +414,48 @@ TEMPLATE_TEST_CASE("the curve passes the ball at the requested speed (central di
     }
   }
 }
+
+TEMPLATE_TEST_CASE("stretched segments: longer curve through the same points, the ball passed at the same speed",
+                   "[kick]", float, double) {
+  using Scalar = TestType;
+  const auto geometry = kickdyn::nao::kickGeometry<Scalar>();
+  const bool single = std::is_same<Scalar, float>::value;
+  KickFootTrajectory<Scalar> plain;
+  REQUIRE(plain.build(geometry, request<Scalar>(0.15, -0.09, 0.0, 0.9, 1.0)) == Status::Ok);
+  CHECK(static_cast<double>(plain.duration()) == Approx(0.9).margin(1e-6));
+  CHECK(static_cast<double>(plain.requestedDuration()) == Approx(0.9).margin(1e-6));
+  typename KickFootTrajectory<Scalar>::Stretch stretch;
+  stretch << Scalar(1.3), Scalar(1.6), Scalar(1), Scalar(1.8), Scalar(1.2);
+  KickFootTrajectory<Scalar> slow;
+  REQUIRE(slow.build(geometry, request<Scalar>(0.15, -0.09, 0.0, 0.9, 1.0), stretch) == Status::Ok);
+  // The knots are those of centripetalKickTiming with the stretch at the built timing speed, ending at their sum.
+  auto timing = geometry.timing();
+  timing.segment_stretch = stretch;
+  Eigen::Matrix<Scalar, 6, 1> knots;
+  REQUIRE(kickdyn::centripetalKickTiming(slow.referencePoints(), Scalar(0.9), slow.speed(), timing, knots) ==
+          Status::Ok);
+  for (int i = 0; i < 6; ++i) {
+    CHECK(static_cast<double>(slow.knots()(i)) == Approx(static_cast<double>(knots(i))).margin(single ? 1e-5 : 1e-12));
+  }
+  CHECK(static_cast<double>(slow.duration()) == Approx(static_cast<double>(knots(5))).margin(single ? 1e-5 : 1e-12));
+  CHECK(slow.duration() > plain.duration() + Scalar(0.2));
+  CHECK(static_cast<double>(slow.requestedDuration()) == Approx(0.9).margin(1e-6));
+  CHECK(slow.segmentStretch() == stretch);
+  CHECK((slow.referencePoints() - plain.referencePoints()).norm() <= Scalar(1e-6));
+  // Same contact speed, checked by a central difference of the positions at contact.
+  CHECK(static_cast<double>(slow.contactSpeed()) == Approx(1.0).epsilon(single ? 3e-3 : 1e-4));
+  const double t_c = static_cast<double>(slow.contactTime());
+  const double h = single ? 1e-3 : 1e-5;
+  const Eigen::Vector3d ahead = slow.spline().position(static_cast<Scalar>(t_c + h)).template cast<double>();
+  const Eigen::Vector3d behind = slow.spline().position(static_cast<Scalar>(t_c - h)).template cast<double>();
+  CHECK(((ahead - behind) / (2 * h)).norm() == Approx(1.0).epsilon(single ? 3e-3 : 1e-4));
+  // The curve ends at rest at the end point, at its own duration.
+  Eigen::Matrix<Scalar, 3, 1> p, v, a;
+  slow.evaluate(slow.duration(), p, v, a);
+  CHECK(static_cast<double>((p - slow.referencePoints().col(5)).norm()) <= 1e-6);
+  CHECK(static_cast<double>(v.norm()) <= 1e-6);
+  // A bad factor is refused and leaves the built curve.
+  stretch(1) = Scalar(-1);
+  CHECK(slow.build(geometry, request<Scalar>(0.15, -0.09, 0.0, 0.9, 1.0), stretch) == Status::InvalidInput);
+  CHECK(static_cast<double>(slow.duration()) == Approx(static_cast<double>(knots(5))).margin(single ? 1e-5 : 1e-12));
+}

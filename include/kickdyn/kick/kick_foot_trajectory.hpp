@@ -32,10 +32,19 @@ class KickFootTrajectory {
   using ReferencePoints = Eigen::Matrix<Scalar, 3, 6>;
   using Knots = Eigen::Matrix<Scalar, 6, 1>;
 
+  using Stretch = typename CentripetalTimingParameters<Scalar>::Stretch;
+
   /// Builds the trajectory for `request` with `geometry` (the right-foot description, mirrored for a left kick).
   /// On success status() is Ok; the curve passes the ball at contactSpeed() = request.speed (to 1e-4 relative) when
   /// that is reachable, else at the largest contact speed found feasible; speed() is the timing speed giving it.
-  Status build(const KickGeometry<Scalar>& geometry, const KickRequest<Scalar>& request) noexcept;
+  Status build(const KickGeometry<Scalar>& geometry, const KickRequest<Scalar>& request) noexcept {
+    return build(geometry, request, Stretch::Ones());
+  }
+  /// The same with the segment durations of the paper's timing for T stretched by `segment_stretch`
+  /// (CentripetalTimingParameters::segment_stretch; finite, > 0): duration() is then Σ σi·Δi, not request.duration;
+  /// the contact speed is still request.speed (the timing speed is found for the stretched knots).
+  Status build(const KickGeometry<Scalar>& geometry, const KickRequest<Scalar>& request,
+               const Stretch& segment_stretch) noexcept;
 
   Status status() const noexcept { return status_; }
   /// Why the request was refused (a static string; "ok" on success).
@@ -56,7 +65,12 @@ class KickFootTrajectory {
   Scalar contactSpeed() const noexcept { return contact_speed_; }
   /// t_c [s].
   Scalar contactTime() const noexcept { return contact_time_; }
-  Scalar duration() const noexcept { return duration_; }
+  /// The time the curve takes [s]: the request's T, or more when segments were stretched (build()).
+  Scalar duration() const noexcept { return kicked_duration_; }
+  /// The request's T, to which the paper's timing rule was applied [s].
+  Scalar requestedDuration() const noexcept { return duration_; }
+  /// The stretch of the segment durations of the built curve (all 1: the paper's timing).
+  const Stretch& segmentStretch() const noexcept { return timing_.segment_stretch; }
   KickFoot kickFoot() const noexcept { return kick_foot_; }
   const Vector2& ball() const noexcept { return ball_; }
   /// Unit kick direction d.
@@ -160,6 +174,7 @@ class KickFootTrajectory {
   Scalar contact_speed_ = Scalar(0);
   Scalar contact_time_ = Scalar(0);
   Scalar duration_ = Scalar(0);
+  Scalar kicked_duration_ = Scalar(0);
   KickFoot kick_foot_ = KickFoot::Right;
   Vector2 ball_ = Vector2::Zero();
   Vector2 direction_ = Vector2::UnitX();
@@ -175,7 +190,7 @@ class KickFootTrajectory {
 
 template <typename Scalar>
 Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geometry,
-                                         const KickRequest<Scalar>& request) noexcept {
+                                         const KickRequest<Scalar>& request, const Stretch& segment_stretch) noexcept {
   using std::sqrt;
   if (!right_geometry.plausible()) {
     return refuse(Status::InvalidInput, "kick geometry is not valid (KickGeometry::validate() names the value)");
@@ -183,6 +198,9 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
   if (!request.ball.allFinite() || !request.direction.allFinite() || !isFinite(request.duration) ||
       !isFinite(request.speed)) {
     return refuse(Status::InvalidInput, "ball, direction, duration and speed must be finite");
+  }
+  if (!segment_stretch.allFinite() || !(segment_stretch.minCoeff() > Scalar(0))) {
+    return refuse(Status::InvalidInput, "segment stretch factors must be finite and positive");
   }
   if (!(request.duration > Scalar(0))) {
     return refuse(Status::NonPositiveDuration, "duration must be positive");
@@ -295,6 +313,7 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
   kick_hip_ = geometry.kick_hip;
   max_reach_ = geometry.max_reach;
   timing_ = geometry.timing();
+  timing_.segment_stretch = segment_stretch;
   duration_ = request.duration;
   requested_speed_ = request.speed;
   // The timing speed that makes the curve pass the ball at the requested speed; if a longer Δ2 leaves no time, the
@@ -324,6 +343,7 @@ Status KickFootTrajectory<Scalar>::build(const KickGeometry<Scalar>& right_geome
   ball_reference_ = b;
   foot_contour_ = geometry.foot_contour;
   contactOf(spline_, b, d, contact_time_, contact_speed_);
+  kicked_duration_ = spline_.endTime();
   status_ = Status::Ok;
   message_ = "ok";
   return Status::Ok;

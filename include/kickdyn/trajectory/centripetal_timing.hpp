@@ -4,7 +4,9 @@
 /// Six reference points r0 … r5 (any length unit, kickdyn: m), duration T [s], ball-contact speed v [unit/s].
 /// Δ2 = (λ1 + λ2)/v for the ball segment, Δ4 = 4‖r5 − r4‖/v for the way back at v/4, capped at cap·T (ERRATA: the
 /// paper's reference implementation capped it at T/3, which is our default), and Δ0, Δ1, Δ3 proportional to the
-/// square root of their chord lengths (centripetal parameterisation, Farin 2002) filling the rest of T.
+/// square root of their chord lengths (centripetal parameterisation, Farin 2002) filling the rest of T. Beyond the
+/// paper: each Δi may then be stretched by a factor (segment_stretch, default 1), which makes the knots end after T
+/// (the kick engine slows the segments where the joints would be too fast, docs/engine.md).
 #pragma once
 
 #include "kickdyn/config.hpp"
@@ -18,12 +20,17 @@ namespace kickdyn {
 /// printed). Default 1/3, the reference implementation's choice (ERRATA, "Δ4 rule").
 template <typename Scalar>
 struct CentripetalTimingParameters {
+  using Stretch = Eigen::Matrix<Scalar, 5, 1>;
   Scalar contact_length = Scalar(0.11);  ///< λ1 + λ2 [m], the ball segment's length
   Scalar return_cap_fraction = Scalar(1) / Scalar(3);
+  /// Δi ← segment_stretch(i)·Δi after the rule (finite, > 0; all 1: the paper's timing, ending at T). A stretched
+  /// segment is run slower; the others keep their durations, so the knots end at Σ Δi instead of T.
+  Stretch segment_stretch = Stretch::Ones();
 };
 
-/// Knot times t0 = 0 < t1 < … < t5 = T for the six reference points (columns of `points`).
-/// Refused: InvalidInput (NaN/Inf anywhere, λ1+λ2 ≤ 0, cap ≤ 0), NonPositiveDuration (T ≤ 0), NonPositiveSpeed
+/// Knot times t0 = 0 < t1 < … < t5 = T for the six reference points (columns of `points`); with
+/// parameters.segment_stretch ≠ 1, t5 = Σ σi·Δi.
+/// Refused: InvalidInput (NaN/Inf anywhere, λ1+λ2 ≤ 0, cap ≤ 0, a stretch not finite and > 0), NonPositiveDuration (T ≤ 0), NonPositiveSpeed
 /// (v ≤ 0), DurationTooShort (Δ2 + Δ4 ≥ T: nothing left for the free segments), KnotsNotIncreasing
 /// (two consecutive reference points coincide). `knots` is written only on success.
 /// (Wenk & Röfer 2014, Sect. 2, Δ rules, corrected: Δ4 capped)
@@ -38,7 +45,8 @@ Status centripetalKickTiming(const Eigen::MatrixBase<PointsDerived>& points, Sca
     return Status::DimensionMismatch;
   }
   if (!isFinite(duration) || !isFinite(speed) || !points.allFinite() || !isFinite(parameters.contact_length) ||
-      !(parameters.contact_length > Scalar(0)) || !(parameters.return_cap_fraction > Scalar(0))) {
+      !(parameters.contact_length > Scalar(0)) || !(parameters.return_cap_fraction > Scalar(0)) ||
+      !parameters.segment_stretch.allFinite() || !(parameters.segment_stretch.minCoeff() > Scalar(0))) {
     return Status::InvalidInput;
   }
   if (!(duration > Scalar(0))) {
@@ -69,13 +77,16 @@ Status centripetalKickTiming(const Eigen::MatrixBase<PointsDerived>& points, Sca
   const Scalar w3 = sqrt(lengths[3]);
   const Scalar per_root = rest / (w0 + w1 + w3);
   const Scalar deltas[5] = {per_root * w0, per_root * w1, contact_duration, per_root * w3, return_duration};
+  const bool stretched = !(parameters.segment_stretch.array() == Scalar(1)).all();
   Scalar t(0);
   knots(0) = t;
-  for (int i = 0; i < 4; ++i) {
-    t += deltas[i];
+  for (int i = 0; i < 5; ++i) {
+    t += parameters.segment_stretch(i) * deltas[i];
     knots(i + 1) = t;
   }
-  knots(5) = duration;
+  if (!stretched) {
+    knots(5) = duration;  // exactly T, not T up to the round-off of the sum
+  }
   for (int i = 0; i < 5; ++i) {
     if (!(knots(i + 1) > knots(i))) {
       return Status::DurationTooShort;  // a segment lost to round-off
