@@ -19,6 +19,7 @@
 #include "kickdyn/dynamics/body_frame_newton_euler.hpp"
 #include "kickdyn/dynamics/frame_rotation.hpp"
 #include "kickdyn/dynamics/ground_wrench.hpp"
+#include "kickdyn/dynamics/lane_pair.hpp"
 #include "kickdyn/dynamics/zmp.hpp"
 #include "kickdyn/kinematics/forward.hpp"
 #include "kickdyn/model/model.hpp"
@@ -77,7 +78,8 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> permutedAxes(const DynamicsFrame
 /// Outward step of body i: the frame's pose in the sole frame and its motion (ω, origin velocity v, ω̇, origin
 /// acceleration a); the body's wrench f, n, momentum (L; p) and inertia rate dJ about its origin seed its subtree
 /// sums: n = J ω̇ + ω × J ω + h × a, f = m a + ω̇ × h + ω × (ω × h), L = J ω + h × v, p = m v + ω × h (= dh/dt),
-/// dJ = [ω×, J] + 2(h·v)·1 − v hᵀ − h vᵀ (h = m c, J about the origin).
+/// dJ = [ω×, J] + 2(h·v)·1 − v hᵀ − h vᵀ (h = m c, J about the origin). The motion moves as the lane pairs (ω, ω̇)
+/// and (v, a), which cross the joint by the same rotation and meet h in the same cross products.
 // Luh, Walker & Paul 1980 (outward recursion); Carpentier & Mansard 2018, Sect. III (İ = v×* I − I v×)
 template <typename Scalar>
 EIGEN_ALWAYS_INLINE void derivativeOutward(const DynamicsFrame<Scalar>& frame, const BodyFrameState<Scalar>& parent,
@@ -85,86 +87,92 @@ EIGEN_ALWAYS_INLINE void derivativeOutward(const DynamicsFrame<Scalar>& frame, c
                                            const Scalar& theta_ddot) {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Pair = LanePair<Scalar>;
+  using PairVector = PairVector3<Scalar>;
   const Scalar c = state.cos_theta;
   const Scalar s = state.sin_theta;
-  const Vector3& parent_omega = parent.angular_velocity;
-  const Vector3& parent_omega_dot = parent.angular_acceleration;
-  Vector3 origin_velocity = parent.origin_velocity;
-  Vector3 origin_acceleration = parent.origin_acceleration;
+  const PairVector parent_angular = PairVector::load(parent.angular_motion);
+  PairVector linear = PairVector::load(parent.linear_motion);
   Vector3 sole_p = parent.sole_p_frame;
-  // The origin r is fixed in the parent: velocity v + ω×r, acceleration a + ω̇×r + ω×(ω×r).
+  // −0 + y = y and −0 − x = −x for every y, x (also ±0): lanes(−0, y) leaves lane 0 exactly as it is.
+  const Scalar negative_zero(-0.0);
+  // The origin r is fixed in the parent: velocity v + ω×r, acceleration a + ω̇×r + ω×(ω×r); ω×r = −(r×ω) exactly.
   if (!frame.at_parent_origin) {
     const Vector3& r = frame.parent_p_frame;
-    const Vector3 omega_r = vcross(parent_omega, r);
-    addTo(origin_velocity, omega_r);
-    addTo(origin_acceleration, vadd(vcross(parent_omega_dot, r), vcross(parent_omega, omega_r)));
+    const PairVector r_cross = vcross(r, parent_angular);
+    const Vector3 parent_omega = parent_angular.low();
+    const Vector3 omega_r = vscale(Scalar(-1), r_cross.low());
+    const Vector3 centripetal = vcross(parent_omega, omega_r);
+    linear = linear + (PairVector::lanes(Vector3::Constant(negative_zero), centripetal) - r_cross);
     addTo(sole_p, times(parent.sole_R_frame, r));
   }
+  const Pair pair_c = Pair::both(c);
+  const Pair pair_s = Pair::both(s);
   // Only the joint crossing depends on the frame's AxisInParent: dispatching just that keeps one copy of the rest
   // (the pass stays small in the instruction cache).
-  Vector3 omega;
-  Vector3 omega_dot;
-  Vector3 v;
-  Vector3 a;
-  Matrix3 axes;
+  PairVector angular;
   withAxis(frame.axis_in_parent, [&](auto axis) {
     constexpr AxisInParent kAxis = decltype(axis)::value;
-    omega = intoFrame<kAxis>(frame, c, s, parent_omega);
-    omega_dot = intoFrame<kAxis>(frame, c, s, parent_omega_dot);
-    v = intoFrame<kAxis>(frame, c, s, origin_velocity);
-    a = intoFrame<kAxis>(frame, c, s, origin_acceleration);
-    axes = permutedAxes<kAxis>(frame, parent.sole_R_frame);
+    angular = intoFrame<kAxis>(frame, pair_c, pair_s, parent_angular);
+    linear = intoFrame<kAxis>(frame, pair_c, pair_s, linear);
+    // The pose is written here, from a local: a Matrix3 assigned to a captured one is copied with `rep movs`
+    // (GCC -O2), which is slow to start.
+    const Matrix3 axes = permutedAxes<kAxis>(frame, parent.sole_R_frame);
+    for (int k = 0; k < 3; ++k) {
+      state.sole_R_frame(k, 0) = c * axes(k, 0) + s * axes(k, 1);
+      state.sole_R_frame(k, 1) = c * axes(k, 1) - s * axes(k, 0);
+      state.sole_R_frame(k, 2) = axes(k, 2);
+    }
   });
-  omega(2) += theta_dot;
-  omega_dot(0) += omega(1) * theta_dot;
-  omega_dot(1) -= omega(0) * theta_dot;
-  omega_dot(2) += theta_ddot;
+  // The joint's rate and acceleration: ω_z += θ̇; ω̇ += (ω_y θ̇, −ω_x θ̇, θ̈).
+  const Scalar zero(0);
+  angular.x = angular.x + Pair::lanes(negative_zero, angular.y.low() * theta_dot);
+  angular.y = angular.y - Pair::lanes(zero, angular.x.low() * theta_dot);
+  angular.z = angular.z + Pair::lanes(theta_dot, theta_ddot);
+  angular.store(state.angular_motion);
+  linear.store(state.linear_motion);
+  const Vector3 omega = angular.low();
+  const Vector3 omega_dot = angular.high();
+  const Vector3 v = linear.low();
 
   const Scalar m = frame.mass;
   const Vector3& h = frame.first_moment;
   const SymmetricMatrix3<Scalar>& j = frame.rotational_inertia;
-  const Vector3 omega_h = vcross(omega, h);
+  // h × (ω, ω̇) = −(ω × h, ω̇ × h) and h × (v, a), each once for both lanes.
+  const PairVector h_cross_angular = vcross(h, angular);
+  const PairVector h_cross_linear = vcross(h, linear);
+  const Vector3 omega_h = vscale(Scalar(-1), h_cross_angular.low());
   const Vector3 spin = j * omega;
-  const Vector3 f = vadd(vadd(vscale(m, a), vcross(omega_dot, h)), vcross(omega, omega_h));
-  const Vector3 n = vadd(vadd(j * omega_dot, vcross(omega, spin)), vcross(h, a));
-  const Vector3 linear_momentum = vadd(vscale(m, v), omega_h);
-  const Vector3 angular_momentum = vadd(spin, vcross(h, v));
+  // (p, f) = m (v, a) + (ω × h, ω̇ × h) + (0, ω × (ω × h)); (L, n) = (J ω, J ω̇ + ω × J ω) + h × (v, a).
+  const PairVector momentum_and_force =
+      PairVector::lanes(Vector3::Constant(negative_zero), vcross(omega, omega_h)) + (m * linear - h_cross_angular);
+  const PairVector angular_momentum_and_moment =
+      PairVector::lanes(spin, vadd(j * omega_dot, vcross(omega, spin))) + h_cross_linear;
   // [ω×, J] entry by entry (its diagonal is 2(ω×J)_aa), then the terms in v.
   const Scalar t1 = omega(1) * j.xz;
   const Scalar t2 = omega(2) * j.xy;
   const Scalar t3 = omega(0) * j.yz;
   const Scalar hv = vdot(h, v);
   const Scalar two(2);
-  SymmetricMatrix3<Scalar> rate;
-  rate.xx = two * (t1 - t2 + hv - v(0) * h(0));
-  rate.yy = two * (t2 - t3 + hv - v(1) * h(1));
-  rate.zz = two * (t3 - t1 + hv - v(2) * h(2));
-  rate.xy = omega(2) * (j.xx - j.yy) + omega(1) * j.yz - omega(0) * j.xz - (v(0) * h(1) + h(0) * v(1));
-  rate.xz = omega(1) * (j.zz - j.xx) - omega(2) * j.yz + omega(0) * j.xy - (v(0) * h(2) + h(0) * v(2));
-  rate.yz = omega(0) * (j.yy - j.zz) + omega(2) * j.xz - omega(1) * j.xy - (v(1) * h(2) + h(1) * v(2));
-
-  state.angular_velocity = omega;
-  state.angular_acceleration = omega_dot;
-  state.origin_velocity = v;
-  state.origin_acceleration = a;
+  LanePairStorage<Scalar, 6>& inertia_and_rate = state.subtree_rotational_inertia_and_rate;
+  inertia_and_rate(1, 0) = two * (t1 - t2 + hv - v(0) * h(0));
+  inertia_and_rate(1, 1) = two * (t2 - t3 + hv - v(1) * h(1));
+  inertia_and_rate(1, 2) = two * (t3 - t1 + hv - v(2) * h(2));
+  inertia_and_rate(1, 3) =
+      omega(2) * (j.xx - j.yy) + omega(1) * j.yz - omega(0) * j.xz - (v(0) * h(1) + h(0) * v(1));
+  inertia_and_rate(1, 4) =
+      omega(1) * (j.zz - j.xx) - omega(2) * j.yz + omega(0) * j.xy - (v(0) * h(2) + h(0) * v(2));
+  inertia_and_rate(1, 5) =
+      omega(0) * (j.yy - j.zz) + omega(2) * j.xz - omega(1) * j.xy - (v(1) * h(2) + h(1) * v(2));
+  inertia_and_rate(0, 0) = j.xx;
+  inertia_and_rate(0, 1) = j.yy;
+  inertia_and_rate(0, 2) = j.zz;
+  inertia_and_rate(0, 3) = j.xy;
+  inertia_and_rate(0, 4) = j.xz;
+  inertia_and_rate(0, 5) = j.yz;
   state.sole_p_frame = sole_p;
-  for (int k = 0; k < 3; ++k) {
-    state.sole_R_frame(k, 0) = c * axes(k, 0) + s * axes(k, 1);
-    state.sole_R_frame(k, 1) = c * axes(k, 1) - s * axes(k, 0);
-    state.sole_R_frame(k, 2) = axes(k, 2);
-  }
-  state.force = f;
-  state.moment = n;
-  state.subtree_linear_momentum = linear_momentum;
-  state.subtree_angular_momentum = angular_momentum;
-  state.subtree_rotational_inertia_rate = rate;
-  // Entry by entry: GCC -O2 copies the whole struct with `rep movs`, which is slow to start.
-  state.subtree_rotational_inertia.xx = j.xx;
-  state.subtree_rotational_inertia.yy = j.yy;
-  state.subtree_rotational_inertia.zz = j.zz;
-  state.subtree_rotational_inertia.xy = j.xy;
-  state.subtree_rotational_inertia.xz = j.xz;
-  state.subtree_rotational_inertia.yz = j.yz;
+  momentum_and_force.store(state.subtree_linear_momentum_and_force);
+  angular_momentum_and_moment.store(state.subtree_angular_momentum_and_moment);
   state.subtree_first_moment = h;
 }
 
@@ -187,6 +195,25 @@ EIGEN_ALWAYS_INLINE void writeSoleColumn(const Eigen::Matrix<Scalar, 3, 3>& scal
   }
 }
 
+/// Lane 0 or 1 of a pair of 3-vectors.
+template <int kLane, typename Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> pairLane(const LanePairStorage<Scalar, 3>& m) {
+  return Eigen::Matrix<Scalar, 3, 1>(m(kLane, 0), m(kLane, 1), m(kLane, 2));
+}
+
+/// The subtree's rotational inertia (lane 0 of the pairs) and its rate (lane 1).
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE SymmetricMatrix3<Scalar> subtreeInertia(const BodyFrameState<Scalar>& state) {
+  const LanePairStorage<Scalar, 6>& m = state.subtree_rotational_inertia_and_rate;
+  return {m(0, 0), m(0, 1), m(0, 2), m(0, 3), m(0, 4), m(0, 5)};
+}
+
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE SymmetricMatrix3<Scalar> subtreeInertiaRate(const BodyFrameState<Scalar>& state) {
+  const LanePairStorage<Scalar, 6>& m = state.subtree_rotational_inertia_and_rate;
+  return {m(1, 0), m(1, 1), m(1, 2), m(1, 3), m(1, 4), m(1, 5)};
+}
+
 /// d × (x, y, 0)
 template <typename Scalar>
 EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> crossWithPlanar(const Eigen::Matrix<Scalar, 3, 1>& d, const Scalar& x,
@@ -204,18 +231,18 @@ template <bool kAccelerationColumn = true, typename Scalar>
 EIGEN_ALWAYS_INLINE void frameColumns(const DynamicsFrame<Scalar>& frame, const BodyFrameState<Scalar>& state,
                                       FrameColumns<Scalar>& columns) {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  const Vector3& w = state.angular_velocity;
-  const Vector3& v = state.origin_velocity;
-  const Vector3& w_dot = state.angular_acceleration;
-  const Vector3& a = state.origin_acceleration;
+  const Vector3 w = pairLane<0>(state.angular_motion);
+  const Vector3 v = pairLane<0>(state.linear_motion);
+  const Vector3 w_dot = pairLane<1>(state.angular_motion);
+  const Vector3 a = pairLane<1>(state.linear_motion);
   const Scalar m = frame.subtree_mass;
   const Vector3& h = state.subtree_first_moment;
-  const SymmetricMatrix3<Scalar>& j = state.subtree_rotational_inertia;
-  const SymmetricMatrix3<Scalar>& rate = state.subtree_rotational_inertia_rate;
-  const Vector3& l = state.subtree_angular_momentum;
-  const Vector3& p = state.subtree_linear_momentum;
-  const Vector3& n = state.moment;
-  const Vector3& f = state.force;
+  const SymmetricMatrix3<Scalar> j = subtreeInertia(state);
+  const SymmetricMatrix3<Scalar> rate = subtreeInertiaRate(state);
+  const Vector3 l = pairLane<0>(state.subtree_angular_momentum_and_moment);
+  const Vector3 p = pairLane<0>(state.subtree_linear_momentum_and_force);
+  const Vector3 n = pairLane<1>(state.subtree_angular_momentum_and_moment);
+  const Vector3 f = pairLane<1>(state.subtree_linear_momentum_and_force);
   const Scalar two(2);
 
   // (D1): I^c e_z = (J e_z; −h × e_z).
@@ -248,59 +275,60 @@ EIGEN_ALWAYS_INLINE void frameColumns(const DynamicsFrame<Scalar>& frame, const 
 }
 
 /// The subtree sums of body j moved into the parent's frame and added to its own: forces and momenta turn and gain
-/// r × (·); J moves to the parent's origin with k = h + m r/2, dJ with k = ḣ = p.
+/// r × (·); J moves to the parent's origin with k = h + m r/2, dJ with k = ḣ = p. The pairs (p, f), (L, n) and
+/// (J, dJ) undergo the same rotations, cross products and shifts, so each is done once for both lanes.
 // kickdyn ZMP-derivative note, Sect. 4 (backward pass)
 template <typename Scalar>
 EIGEN_ALWAYS_INLINE void addSumsToParent(const DynamicsFrame<Scalar>& frame, const BodyFrameState<Scalar>& state,
                                          BodyFrameState<Scalar>& parent) {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Pair = LanePair<Scalar>;
   const Scalar c = state.cos_theta;
   const Scalar s = state.sin_theta;
+  const Pair pair_c = Pair::both(c);
+  const Pair pair_s = Pair::both(s);
   // As in derivativeOutward, only the rotations into the parent's frame are dispatched on the AxisInParent.
-  Vector3 parent_f;
-  Vector3 parent_n;
+  using PairVector = PairVector3<Scalar>;
+  PairVector momentum_and_force;
+  PairVector angular_momentum_and_moment;
   withAxis(frame.axis_in_parent, [&](auto axis) {
     constexpr AxisInParent kAxis = decltype(axis)::value;
-    parent_f = intoParent<kAxis>(frame, c, s, state.force);
-    parent_n = intoParent<kAxis>(frame, c, s, state.moment);
+    momentum_and_force =
+        intoParent<kAxis>(frame, pair_c, pair_s, PairVector::load(state.subtree_linear_momentum_and_force));
+    angular_momentum_and_moment =
+        intoParent<kAxis>(frame, pair_c, pair_s, PairVector::load(state.subtree_angular_momentum_and_moment));
   });
+  // n gains r × f, L gains r × p.
   if (!frame.at_parent_origin) {
-    addTo(parent_n, vcross(frame.parent_p_frame, parent_f));
+    addTo(angular_momentum_and_moment, vcross(frame.parent_p_frame, momentum_and_force));
   }
-  addTo(parent.force, parent_f);
-  addTo(parent.moment, parent_n);
+  momentum_and_force.addTo(parent.subtree_linear_momentum_and_force);
+  angular_momentum_and_moment.addTo(parent.subtree_angular_momentum_and_moment);
   if (frame.parent == 0) {
-    return;  // the root keeps only the wrench
+    return;  // the root keeps only the wrench (and the momenta, unread)
   }
   const Scalar two(2);
-  const FrameTurn<Scalar> turn{c, s, c * c - s * s, two * c * s};
-  Vector3 parent_p;
-  Vector3 parent_l;
+  const PairTurn<Scalar> turn{pair_c, pair_s, Pair::both(c * c - s * s), Pair::both(two * c * s)};
   Vector3 parent_h;
-  SymmetricMatrix3<Scalar> parent_j;
-  SymmetricMatrix3<Scalar> parent_rate;
+  PairSymmetric3<Scalar> inertia_and_rate;
   withAxis(frame.axis_in_parent, [&](auto axis) {
     constexpr AxisInParent kAxis = decltype(axis)::value;
-    parent_p = intoParent<kAxis>(frame, c, s, state.subtree_linear_momentum);
-    parent_l = intoParent<kAxis>(frame, c, s, state.subtree_angular_momentum);
     parent_h = intoParent<kAxis>(frame, c, s, state.subtree_first_moment);
-    parent_j = intoParent<kAxis>(frame, turn, state.subtree_rotational_inertia);
-    parent_rate = intoParent<kAxis>(frame, turn, state.subtree_rotational_inertia_rate);
+    inertia_and_rate =
+        intoParent<kAxis>(frame, turn, PairSymmetric3<Scalar>::load(state.subtree_rotational_inertia_and_rate));
   });
   if (!frame.at_parent_origin) {
     const Vector3& r = frame.parent_p_frame;
     const Vector3 half_mass_r = vscale(Scalar(Scalar(0.5) * frame.subtree_mass), r);
     const Vector3 k = vadd(parent_h, half_mass_r);
-    parent_j = parent_j.shifted(k, r);
-    parent_rate = parent_rate.shifted(parent_p, r);
+    const PairVector3<Scalar> k_and_p{Pair::lanes(k(0), momentum_and_force.x.low()),
+                                      Pair::lanes(k(1), momentum_and_force.y.low()),
+                                      Pair::lanes(k(2), momentum_and_force.z.low())};
+    inertia_and_rate = inertia_and_rate.shifted(k_and_p, r);
     parent_h = vadd(k, half_mass_r);
-    addTo(parent_l, vcross(r, parent_p));
   }
-  addTo(parent.subtree_linear_momentum, parent_p);
-  addTo(parent.subtree_angular_momentum, parent_l);
   addTo(parent.subtree_first_moment, parent_h);
-  parent.subtree_rotational_inertia += parent_j;
-  parent.subtree_rotational_inertia_rate += parent_rate;
+  inertia_and_rate.addTo(parent.subtree_rotational_inertia_and_rate);
 }
 
 /// Inward step of body j for the full 6×n derivatives: its columns turned into the sole frame with the frame's pose
@@ -332,15 +360,20 @@ EIGEN_ALWAYS_INLINE void derivativeOutwardPass(const Model<Scalar>& model, Works
                                                const Eigen::Matrix<Scalar, 3, 1>& gravity) {
   auto& states = workspace.body_frame;
   BodyFrameState<Scalar>& root = states[0];
-  root.angular_velocity.setZero();
-  root.angular_acceleration.setZero();
-  root.origin_velocity.setZero();
-  root.origin_acceleration = -gravity;
+  // The root (the sole) does not move; its acceleration is the fictitious −g, its wrench its weight (lane 1 of the
+  // pairs), its momenta (lane 0) zero.
+  root.angular_motion.setZero();
+  root.linear_motion.row(0).setZero();
+  root.linear_motion.row(1) = -gravity.transpose();
   root.sole_R_frame.setIdentity();
   root.sole_p_frame.setZero();
   const SpatialInertia<Scalar>& root_inertia = model.rootInertia();
-  root.force = -root_inertia.mass * gravity;
-  root.moment = -root_inertia.first_moment.cross(gravity);
+  const Eigen::Matrix<Scalar, 3, 1> root_force = -root_inertia.mass * gravity;
+  const Eigen::Matrix<Scalar, 3, 1> root_moment = -root_inertia.first_moment.cross(gravity);
+  root.subtree_linear_momentum_and_force.row(0).setZero();
+  root.subtree_linear_momentum_and_force.row(1) = root_force.transpose();
+  root.subtree_angular_momentum_and_moment.row(0).setZero();
+  root.subtree_angular_momentum_and_moment.row(1) = root_moment.transpose();
 
   const Eigen::Index count = model.numBodies();
   storeJointSinCos(states, count, [&](Eigen::Index i) {
@@ -376,8 +409,8 @@ KICKDYN_FLATTEN void wrenchDerivativePass(const Model<Scalar>& model, Workspace<
     BodyFrameState<Scalar>& parent = states[static_cast<std::size_t>(frame.parent)];
     derivativeInward(frame, state, parent, dwrench_dq, dwrench_dqd, dwrench_dqdd);
   }
-  moment = states[0].moment;
-  force = states[0].force;
+  moment = pairLane<1>(states[0].subtree_angular_momentum_and_moment);
+  force = pairLane<1>(states[0].subtree_linear_momentum_and_force);
 }
 
 /// The ZMP and its 2×n derivatives without the 6×n wrench derivatives: the backward pass keeps each joint's three
@@ -395,6 +428,7 @@ KICKDYN_FLATTEN Status zmpDerivativePass(const Model<Scalar>& model, Workspace<S
                                          Eigen::Matrix<Scalar, 2, 1>& zmp, ZmpJacobian& dzmp_dq,
                                          ZmpJacobian& dzmp_dqd, ZmpJacobian& dzmp_dqdd) noexcept {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Pair = LanePair<Scalar>;
   derivativeOutwardPass(model, workspace, q, qd, qdd, gravity);
   auto& states = workspace.body_frame;
   const Eigen::Index count = model.numBodies();
@@ -402,11 +436,19 @@ KICKDYN_FLATTEN Status zmpDerivativePass(const Model<Scalar>& model, Workspace<S
     const DynamicsFrame<Scalar>& frame = model.dynamicsFrame(i);
     BodyFrameState<Scalar>& state = states[static_cast<std::size_t>(i)];
     BodyFrameState<Scalar>& parent = states[static_cast<std::size_t>(frame.parent)];
-    frameColumns<false>(frame, state, state.frame_columns);
+    FrameColumns<Scalar> columns;
+    frameColumns<false>(frame, state, columns);
+    LanePairStorage<Scalar, 6>& stored = state.angle_and_rate_columns;
+    for (int k = 0; k < 3; ++k) {
+      stored(0, k) = columns.dq_n(k);
+      stored(1, k) = columns.dqd_n(k);
+      stored(0, k + 3) = columns.dq_f(k);
+      stored(1, k + 3) = columns.dqd_f(k);
+    }
     addSumsToParent(frame, state, parent);
   }
-  wrench.moment = states[0].moment;
-  wrench.force = states[0].force;
+  wrench.moment = pairLane<1>(states[0].subtree_angular_momentum_and_moment);
+  wrench.force = pairLane<1>(states[0].subtree_linear_momentum_and_force);
   const Status status = zmpFromWrench(wrench, min_vertical_force, zmp);
   if (status != Status::Ok) {
     dzmp_dq.setConstant(quietNaN<Scalar>());
@@ -425,26 +467,33 @@ KICKDYN_FLATTEN Status zmpDerivativePass(const Model<Scalar>& model, Workspace<S
     const Scalar scale = frame.multiplier * inverse_fz;
     const Vector3 x_row(scale * axes(0, 0), scale * axes(0, 1), scale * axes(0, 2));
     const Vector3 y_row(-scale * axes(1, 0), -scale * axes(1, 1), -scale * axes(1, 2));
-    const FrameColumns<Scalar>& columns = state.frame_columns;
-    const Vector3 dq_moment = vsub(columns.dq_n, vcross(d, columns.dq_f));
-    const Vector3 dqd_moment = vsub(columns.dqd_n, vcross(d, columns.dqd_f));
+    // The θ and θ̇ columns as lane pairs: their moments about z and ZMP rows in one pass for both.
+    const Scalar* stored = state.angle_and_rate_columns.data();
+    const PairVector3<Scalar> column_n{Pair::load(stored), Pair::load(stored + 2), Pair::load(stored + 4)};
+    const PairVector3<Scalar> column_f{Pair::load(stored + 6), Pair::load(stored + 8), Pair::load(stored + 10)};
+    const PairVector3<Scalar> cross_d = vcross(d, column_f);
+    const PairVector3<Scalar> moment{column_n.x - cross_d.x, column_n.y - cross_d.y, column_n.z - cross_d.z};
+    const Pair y_rows = Pair::both(y_row(0)) * moment.x + Pair::both(y_row(1)) * moment.y +
+                        Pair::both(y_row(2)) * moment.z;
+    const Pair x_rows = Pair::both(x_row(0)) * moment.x + Pair::both(x_row(1)) * moment.y +
+                        Pair::both(x_row(2)) * moment.z;
     // (D1) = (J e_z; −h × e_z) from the subtree sums; its force has no z component.
     const Vector3& h = state.subtree_first_moment;
-    const SymmetricMatrix3<Scalar>& j = state.subtree_rotational_inertia;
+    const SymmetricMatrix3<Scalar> j = subtreeInertia(state);
     const Vector3 dqdd_moment = vsub(Vector3(j.xz, j.yz, j.zz), crossWithPlanar(d, -h(1), h(0)));
     const Eigen::Index col = frame.coordinate;
     if (frame.assigns_columns) {
-      dzmp_dq(0, col) = vdot(y_row, dq_moment);
-      dzmp_dq(1, col) = vdot(x_row, dq_moment);
-      dzmp_dqd(0, col) = vdot(y_row, dqd_moment);
-      dzmp_dqd(1, col) = vdot(x_row, dqd_moment);
+      dzmp_dq(0, col) = y_rows.low();
+      dzmp_dq(1, col) = x_rows.low();
+      dzmp_dqd(0, col) = y_rows.high();
+      dzmp_dqd(1, col) = x_rows.high();
       dzmp_dqdd(0, col) = vdot(y_row, dqdd_moment);
       dzmp_dqdd(1, col) = vdot(x_row, dqdd_moment);
     } else {
-      dzmp_dq(0, col) += vdot(y_row, dq_moment);
-      dzmp_dq(1, col) += vdot(x_row, dq_moment);
-      dzmp_dqd(0, col) += vdot(y_row, dqd_moment);
-      dzmp_dqd(1, col) += vdot(x_row, dqd_moment);
+      dzmp_dq(0, col) += y_rows.low();
+      dzmp_dq(1, col) += x_rows.low();
+      dzmp_dqd(0, col) += y_rows.high();
+      dzmp_dqd(1, col) += x_rows.high();
       dzmp_dqdd(0, col) += vdot(y_row, dqdd_moment);
       dzmp_dqdd(1, col) += vdot(x_row, dqdd_moment);
     }

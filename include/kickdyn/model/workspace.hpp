@@ -41,6 +41,10 @@ struct FrameColumns {
   Vector3 dqdd_f = Vector3::Zero();
 };
 
+/// The lane-pair storage of BodyFrameState: 2×N, not aligned (the passes load its pairs unaligned).
+template <typename Scalar, int kColumns>
+using LanePairStorage = Eigen::Matrix<Scalar, 2, kColumns, Eigen::ColMajor | Eigen::DontAlign>;
+
 /// Per body, for the ground-wrench pass (dynamics/body_frame_newton_euler.hpp: in the body frame) and the derivative
 /// pass (dynamics/wrench_derivative_pass.hpp: in the dynamics frame, model/dynamics_frame.hpp); the sole frame for
 /// the root. Vectors about the frame origin; accelerations include the fictitious base acceleration −g.
@@ -51,20 +55,27 @@ struct BodyFrameState {
   Vector3 angular_velocity = Vector3::Zero();      ///< ω [rad/s]
   Vector3 angular_acceleration = Vector3::Zero();  ///< ω̇ [rad/s²]
   Vector3 origin_acceleration = Vector3::Zero();   ///< of the frame origin, with −g [m/s²]
-  Vector3 force = Vector3::Zero();                 ///< wrench of the body's subtree, incl. weight [N]
-  Vector3 moment = Vector3::Zero();                ///< about the frame origin [N m]
+  Vector3 force = Vector3::Zero();                 ///< wrench of the body's subtree, incl. weight [N] (wrench pass)
+  Vector3 moment = Vector3::Zero();                ///< about the frame origin [N m] (wrench pass)
   Scalar cos_theta = Scalar(1);
   Scalar sin_theta = Scalar(0);
-  // Derivative pass only.
-  Vector3 origin_velocity = Vector3::Zero();       ///< [m/s]
+  // Derivative passes only (dynamics/wrench_derivative_pass.hpp), in the dynamics frame; lane pairs (rows 0, 1 of a
+  // 2×3 matrix, column k = component k) as dynamics/lane_pair.hpp moves them.
+  LanePairStorage<Scalar, 3> angular_motion = LanePairStorage<Scalar, 3>::Zero();  ///< ω [rad/s]; ω̇ [rad/s²]
+  /// the origin's velocity v [m/s]; acceleration a, with −g [m/s²]
+  LanePairStorage<Scalar, 3> linear_motion = LanePairStorage<Scalar, 3>::Zero();
   Matrix3 sole_R_frame = Matrix3::Identity();      ///< the frame's axes in the sole frame
   Vector3 sole_p_frame = Vector3::Zero();          ///< the frame origin in the sole frame [m]
   Vector3 subtree_first_moment = Vector3::Zero();  ///< Σ m_i c_i [kg m]
-  SymmetricMatrix3<Scalar> subtree_rotational_inertia;  ///< Σ J_i [kg m²]
-  SymmetricMatrix3<Scalar> subtree_rotational_inertia_rate;  ///< Σ dJ_i/dt [kg m²/s]
-  Vector3 subtree_angular_momentum = Vector3::Zero();  ///< [kg m²/s]
-  Vector3 subtree_linear_momentum = Vector3::Zero();   ///< also the rate of the subtree's first moment [kg m/s]
-  FrameColumns<Scalar> frame_columns;  ///< the joint's columns, kept by the ZMP-only derivative pass
+  /// The subtree sums that move into the parent's frame together, as lane pairs: the subtree's linear momentum p
+  /// [kg m/s] (also the rate of its first moment) and wrench force f [N]; its angular momentum L [kg m²/s] and moment
+  /// n [N m]; its rotational inertia Σ J_i [kg m²] and that inertia's rate [kg m²/s] (columns xx, yy, zz, xy, xz, yz).
+  LanePairStorage<Scalar, 3> subtree_linear_momentum_and_force = LanePairStorage<Scalar, 3>::Zero();
+  LanePairStorage<Scalar, 3> subtree_angular_momentum_and_moment = LanePairStorage<Scalar, 3>::Zero();
+  LanePairStorage<Scalar, 6> subtree_rotational_inertia_and_rate = LanePairStorage<Scalar, 6>::Zero();
+  /// The joint's ∂W/∂θ (row 0) and ∂W/∂θ̇ (row 1) columns (n_x, n_y, n_z, f_x, f_y, f_z), kept as lane pairs by
+  /// the ZMP-only derivative pass.
+  LanePairStorage<Scalar, 6> angle_and_rate_columns = LanePairStorage<Scalar, 6>::Zero();
 };
 
 template <typename Scalar>
