@@ -7,6 +7,15 @@
 //                [--duration S] [--robot nao-v5|nao-v6] [--friction MU] [--mass-scale K] [--torque-scale K]
 //                [--delay CYCLES] [--gain KP] [--motor dc|effort] [--gear-efficiency ETA] [--damping B]
 //                [--no-early-touchdown]
+//                [--lqr-error-weight Q] [--lqr-velocity-weight Q] [--lqr-acceleration-weight Q] [--lqr-jerk-weight R]
+//                [--lqr-horizon K] [--target-zmp X,Y] [--steep-target-zmp-x X] [--shift-duration S]
+//                [--return-duration S] [--joint-rate-scale K] [--command-rate-scale K]
+//                [--ball-front-contour] [--ball-hull-subdivisions N]
+//
+// The engine options set KickEngineConfig fields (engine_config.hpp; unset: the engine's defaults): the LQR's
+// weights and horizon (lqr.*), target_zmp (for a left support sole, mirrored like --ball), steep.target_zmp_x (50°
+// and 80° kicks), shift_duration, return_duration, joint_rate_scale, command_rate_scale. The scene options:
+// KickSimulationConfig::ball_meets_front_contour, SceneOptions::ball_hull_subdivisions.
 //
 // Writes DIR/nao_kick_sim.csv (per motion cycle: phase, torso tilt, COP, the engine's estimated and demanded ZMP,
 // kick foot, ball) and, when gnuplot is installed, DIR/zmp_vs_cop.png and DIR/ball_path.png; with --png also
@@ -101,6 +110,26 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"dc", "effort"}));
   app.add_option("--gear-efficiency", config.scene.gear_efficiency, "gearbox efficiency of the dc motor model");
   app.add_option("--damping", config.scene.joint_damping, "joint damping besides the back-EMF [N m s/rad]");
+  kickdyn::KickEngineConfig<double>& engine = config.engine;
+  app.add_option("--lqr-error-weight", engine.lqr.error_weight, "LQR: Q of the ZMP error [1/m^2]");
+  app.add_option("--lqr-velocity-weight", engine.lqr.velocity_weight, "LQR: Q of the pair rates [s^2/rad^2]");
+  app.add_option("--lqr-acceleration-weight", engine.lqr.acceleration_weight,
+                 "LQR: Q of the pair accelerations [s^4/rad^2]");
+  app.add_option("--lqr-jerk-weight", engine.lqr.jerk_weight, "LQR: R of the pair jerks [s^6/rad^2]");
+  app.add_option("--lqr-horizon", engine.lqr.horizon, "LQR: horizon k [cycles]");
+  std::string target_zmp;
+  app.add_option("--target-zmp", target_zmp, "target ZMP X,Y [m] in a left support sole (mirrored for the right)");
+  app.add_option("--steep-target-zmp-x", engine.steep.target_zmp_x, "target ZMP x of the 50/80 deg kicks [m]");
+  app.add_option("--shift-duration", engine.shift_duration, "ZMP shift into the support sole [s]");
+  app.add_option("--return-duration", engine.return_duration, "ZMP return between the feet [s]");
+  app.add_option("--joint-rate-scale", engine.joint_rate_scale,
+                 "start() slows the kick while its joint rates exceed this fraction of the limits (100: off)");
+  app.add_option("--command-rate-scale", engine.command_rate_scale,
+                 "no command moves a joint faster than this fraction of its velocity limit (100: off)");
+  app.add_flag("--ball-front-contour", config.ball_meets_front_contour,
+               "the ball also meets the engine's front contour (B-Human 2013), not only the sole outline");
+  app.add_option("--ball-hull-subdivisions", config.scene.ball_hull_subdivisions,
+                 "points per sole-outline edge of the ball's foot prism (1: the polygon)");
   bool no_early_touchdown = false;
   app.add_flag("--no-early-touchdown", no_early_touchdown,
                "count a kick-sole contact in the set-down as a fall while its demand is still above 5 mm");
@@ -117,6 +146,10 @@ int main(int argc, char** argv) {
   std::string bad_option;
   if (!options.apply(config.engine, config.request, bad_option)) {
     return refuse("invalid_input", bad_option);
+  }
+  if (!target_zmp.empty() &&
+      !kickdyn_examples::parsePair(target_zmp, config.engine.target_zmp.x(), config.engine.target_zmp.y())) {
+    return refuse("invalid_input", "--target-zmp must be X,Y, got '" + target_zmp + "'");
   }
   const std::string& balancer = options.balancer;
   const std::string& foot = options.foot;

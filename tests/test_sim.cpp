@@ -19,6 +19,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -119,6 +120,30 @@ TEST_CASE("sim scene: the NAO stands in the kick stance for two seconds", "[sim]
   const Eigen::Vector3d torso_z = plant.bodyPose("torso").linear().col(2);
   CHECK(std::acos(std::min(1.0, torso_z.z())) < 0.035);  // 2°
   CHECK(plant.sitePose("l_sole").translation().norm() < 0.002);  // the support sole has not slid
+}
+
+TEST_CASE("sim scene: the ball's sole prism can follow the smooth curve through the outline points", "[sim]") {
+  // On a regular polygon the centripetal knots are uniform and the Catmull-Rom midpoint of an edge is
+  // (-p0 + 9 p1 + 9 p2 - p3) / 16: for points on a circle of radius R, 30° apart, at R (18 cos 15° - 2 cos 45°) / 16
+  // = 0.99828 R from the centre, where the chord's midpoint is at R cos 15° = 0.966 R.
+  const double radius = 0.05;
+  const double step = 3.14159265358979323846 / 6.0;
+  std::vector<Eigen::Vector2d> polygon;
+  for (int i = 0; i < 12; ++i) {
+    polygon.emplace_back(radius * std::cos(step * i), radius * std::sin(step * i));
+  }
+  const std::vector<Eigen::Vector2d> curve = kickdyn::sim::detail::smoothOutline(polygon, 8);
+  REQUIRE(curve.size() == 96);
+  for (std::size_t i = 0; i < 12; ++i) {
+    CHECK((curve[8 * i] - polygon[i]).norm() < 1e-15);  // through the outline's points
+    CHECK(curve[8 * i + 4].norm() ==
+          Approx(radius * (18.0 * std::cos(step / 2) - 2.0 * std::cos(1.5 * step)) / 16.0).epsilon(1e-12));
+  }
+  CHECK(kickdyn::sim::detail::smoothOutline(polygon, 1).size() == 12);  // 1: the polygon itself
+  SceneOptions options = naoScene();
+  options.ball_hull_subdivisions = 0;
+  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(kickdyn::nao::description(kickdyn::nao::Version::V5), options),
+                  std::invalid_argument);
 }
 
 TEST_CASE("sim motors: the NAO's DC-motor servos have the motor data's torque limit, back-EMF and free speed", "[sim]") {
@@ -309,4 +334,28 @@ TEST_CASE("sim kick: a slower straight preview kick stands; the kick sole lands 
   CHECK(judged_strictly.fall_reason == "floor_contact:r_sole");
   CHECK(judged_strictly.fall_time == Approx(result.touchdown_time).margin(1e-9));
   CHECK(judged_strictly.ball_distance_m == Approx(result.ball_distance_m).margin(1e-12));  // the physics is the same
+}
+
+TEST_CASE("sim kick: a 25° LQR kick stands with the ZMP-error weight 100, not with the default 1e4", "[sim]") {
+  // docs/simulation.md (2026-12-15, LQR): the LQR's reaction to the swing's ZMP excursion moves the COP onto the
+  // support toe (0.4 mm outside at 1.45 s, estimated ZMP 77 mm) where the unbalanced preview-like motion keeps
+  // 12 mm inside; a weaker error weight lets the kick stand. Not the command delay: 0-4 cycles give the same.
+  kickdyn::sim::KickSimulationConfig config;
+  config.engine.balancer = kickdyn::BalancerKind::Lqr;
+  config.request.kick_foot = config.engine.kick_foot = kickdyn::KickFoot::Right;
+  config.request.ball = Eigen::Vector2d(0.15, -0.08);
+  config.request.direction = kickdyn::KickRequest<double>::directionFromDegrees(25.0);
+  config.roll_time = 1.0;
+  const kickdyn::sim::KickSimulationResult strong = kickdyn::sim::simulateKick(config);
+  config.engine.lqr.error_weight = 100.0;
+  const kickdyn::sim::KickSimulationResult weak = kickdyn::sim::simulateKick(config);
+  REQUIRE(strong.started);
+  REQUIRE(weak.started);
+  CAPTURE(strong.fall_reason, strong.fall_time, weak.fall_reason, weak.fall_time);
+  CHECK(strong.fell);
+  CHECK(strong.fall_reason == "cop_outside");
+  CHECK_FALSE(weak.fell);
+  CHECK(weak.min_cop_margin_m > 0.003);  // [m] measured 5.9 mm
+  CHECK(weak.ball_distance_m >= 0.3);
+  CHECK(std::abs(weak.ball_direction_deg - 25.0) < 10.0);  // [deg] measured 19.2°
 }

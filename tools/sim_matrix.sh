@@ -4,7 +4,9 @@
 # [matrix|robustness|slow|all]. Each run takes about a second; the whole set about two minutes on one core. "slow":
 # the 0° kicks with the kick-foot motion time T = 1.2 and 1.3 s instead of the paper's 0.9 s (docs/simulation.md).
 # KICKDYN_SIM_ARGS: extra nao_kick_sim options for every run, e.g. "--motor effort" (the servo model before
-# 2026-12-15: URDF5 effort limits, no back-EMF) or "--gear-efficiency 1".
+# 2026-12-15: URDF5 effort limits, no back-EMF) or "--gear-efficiency 1" or engine settings such as
+# "--lqr-error-weight 100". KICKDYN_SIM_ROBUSTNESS_KICK: the kick of the robustness set (default: the 0° kick,
+# right foot, ball (0.15, -0.09)), e.g. "--direction 25 --ball 0.15,-0.08".
 set -euo pipefail
 sim=${1:?usage: sim_matrix.sh PATH/TO/nao_kick_sim [matrix|robustness|slow|all]}
 what=${2:-all}
@@ -56,11 +58,13 @@ if [[ $what == matrix || $what == all ]]; then
         printf "| %s | %d | %d | %d | %.1f | %.1f |\n", d, n[d], f[d] + 0, k, mean, sd } }' "$out/matrix.md" | sort -t'|' -k2 -n
 fi
 if [[ $what == robustness || $what == all ]]; then
+  # shellcheck disable=SC2206  # the kick's options split into words on purpose
+  kick=(${KICKDYN_SIM_ROBUSTNESS_KICK:-})
   for balancer in preview lqr; do
-    for mass in 0.9 1.1; do run mass --balancer "$balancer" --mass-scale "$mass"; done
-    for delay in 1 2 3 4; do run delay --balancer "$balancer" --delay "$delay"; done
-    for friction in 0.5 0.8 1.0 1.2; do run friction --balancer "$balancer" --friction "$friction"; done
-    run torque --balancer "$balancer" --torque-scale 0.8
+    for mass in 0.9 1.1; do run mass --balancer "$balancer" "${kick[@]}" --mass-scale "$mass"; done
+    for delay in 1 2 3 4; do run delay --balancer "$balancer" "${kick[@]}" --delay "$delay"; done
+    for friction in 0.5 0.8 1.0 1.2; do run friction --balancer "$balancer" "${kick[@]}" --friction "$friction"; done
+    run torque --balancer "$balancer" "${kick[@]}" --torque-scale 0.8
   done
 fi
 if [[ $what == slow || $what == all ]]; then

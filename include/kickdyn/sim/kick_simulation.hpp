@@ -23,6 +23,7 @@
 #include "kickdyn/engine/support_polygon.hpp"
 #include "kickdyn/kinematics/forward.hpp"
 #include "kickdyn/robots/nao_feet.hpp"
+#include "kickdyn/robots/nao_kick_geometry.hpp"
 #include "kickdyn/sim/mjcf_scene.hpp"
 #include "kickdyn/sim/mujoco_plant.hpp"
 #include "kickdyn/sim/nao_motors.hpp"
@@ -46,6 +47,11 @@ struct KickSimulationConfig {
   /// The servos as the NAO's DC motors (nao_motors.hpp: stall torque × scene.gear_efficiency, back-EMF damping),
   /// replacing scene.motors; false: scene.motors as given (empty: URDF5 effort limits, no back-EMF).
   bool nao_motors = true;
+  /// The ball's prism of each foot also spans the engine's front contour (KickGeometry::foot_contour, B-Human's
+  /// 2013 measured front edge, up to 4.8 mm ahead of the 2025 sole outline): the foot as the engine's contact model
+  /// sees it. false (default): the sole outline alone, the foot of the support polygon and of the engine's ball
+  /// check (with the contour a ball at x = 0.15 m overlaps the resting kick foot by ~3.5 mm).
+  bool ball_meets_front_contour = false;
   int command_delay_cycles = 3;          ///< [cycles] command → servo target (the robot's, NAO_FACTS: ≈30 ms)
   double settle_time = 0.3;              ///< [s] stance held before start()
   double roll_time = 2.5;                ///< [s] simulated after the engine is done, for the ball to roll out
@@ -76,6 +82,7 @@ struct KickSimulationSample {
   Eigen::Vector3d kick_foot = Eigen::Vector3d::Zero();      ///< [m] simulated kick-sole origin
   Eigen::Vector3d ball = Eigen::Vector3d::Zero();           ///< [m] ball centre
   double floor_force = 0;                                   ///< [N] total normal force on the floor (robot)
+  KickTelemetry<double> telemetry;  ///< the engine's telemetry of this cycle (demanded COM, kick foot, margins, ...)
 };
 
 struct KickSimulationResult {
@@ -144,6 +151,14 @@ inline KickSimulationResult simulateKick(const KickSimulationConfig& config) {
     sole.link = side == nao::Side::Left ? "l_sole" : "r_sole";
     for (const auto& point : nao::soleOutline<double>(side)) {
       sole.outline.push_back(point);
+    }
+    if (config.ball_meets_front_contour) {
+      const CubicBezier<double, 2> contour = nao::rightFootFrontContour<double>();
+      const double mirror = side == nao::Side::Left ? -1.0 : 1.0;
+      for (int k = 0; k <= 32; ++k) {
+        const Eigen::Vector2d point = contour.position(static_cast<double>(k) / 32.0);
+        sole.ball_edge.emplace_back(point.x(), mirror * point.y());
+      }
     }
     scene.soles.push_back(sole);
   }
@@ -238,6 +253,7 @@ inline KickSimulationResult simulateKick(const KickSimulationConfig& config) {
     sample.phase = engine.phase();
     sample.estimated_zmp = tm.estimated_zmp;
     sample.demanded_zmp = tm.demanded_zmp;
+    sample.telemetry = tm;
     sample.kick_foot = plant.sitePose(kick_sole).translation();
     if (plant.hasBall()) {
       sample.ball = plant.ballPosition();

@@ -10,7 +10,8 @@
 ///     child carries a sole box); robot geoms collide with the floor and the ball, and the sole boxes also with
 ///     each other (so a kick foot that scrapes the support foot is a contact, not a pass-through). With
 ///     `sole_hull_for_ball` the ball meets the prism of the sole outline (a convex mesh, the rounded toe the
-///     engine's contact model assumes) instead of the box, which keeps the floor contact;
+///     engine's contact model assumes; `ball_hull_subdivisions` > 1: on the smooth curve through the outline's
+///     points, and SoleGeometry::ball_edge adds points to it) instead of the box, which keeps the floor contact;
 ///   * actuators: one `position` servo per independent revolute joint, torque limited to the joint's effort limit
 ///     × `torque_scale`; joint damping and armature (MuJoCo 2.2's position servo has no kv). A joint listed in
 ///     `motors` gets a voltage-driven DC motor instead: the servo's torque limited to the stall torque × gear
@@ -29,6 +30,7 @@
 #include "kickdyn/model/robot_description.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -41,6 +43,8 @@ namespace kickdyn::sim {
 struct SoleGeometry {
   std::string link;
   std::vector<Eigen::Vector2d> outline;
+  /// More points of the ball's prism only (e.g. a front edge beyond the sole), in the sole frame [m].
+  std::vector<Eigen::Vector2d> ball_edge;
 };
 
 /// The DC motor behind a joint's gearbox, in the joint's terms: a voltage-limited motor gives
@@ -64,6 +68,9 @@ struct SceneOptions {
   /// square front corners deflect the ball along the foot's axis where the rounded toe would not (the box still
   /// carries the floor contact).
   bool sole_hull_for_ball = true;
+  /// Points per outline edge of that prism: > 1 puts the prism's side on the smooth curve through the outline
+  /// points (centripetal Catmull-Rom) instead of its chords, whose corners send a ball off at the faces' normals.
+  int ball_hull_subdivisions = 1;
   double capsule_radius = 0.015;     ///< [m] limbs
   double min_capsule_length = 0.005; ///< [m] shorter link-to-joint segments get no capsule
   double timestep = 0.001;           ///< [s]
@@ -113,6 +120,42 @@ inline const SoleGeometry* soleOf(const SceneOptions& options, const std::string
   return nullptr;
 }
 
+/// The closed polygon `outline` with `subdivisions` − 1 points added inside each edge on the Catmull-Rom curve
+/// through its vertices with centripetal knots (Farin 2002, centripetal parameterisation: no loops or overshoot
+/// between unevenly spaced points), i.e. a smooth edge through B-Human's outline points instead of its chords; 1,
+/// or a polygon with repeated points: the polygon itself.
+inline std::vector<Eigen::Vector2d> smoothOutline(const std::vector<Eigen::Vector2d>& outline, int subdivisions) {
+  const std::size_t n = outline.size();
+  if (subdivisions <= 1 || n < 3) {
+    return outline;
+  }
+  std::vector<Eigen::Vector2d> curve;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& p0 = outline[(i + n - 1) % n];
+    const Eigen::Vector2d& p1 = outline[i];
+    const Eigen::Vector2d& p2 = outline[(i + 1) % n];
+    const Eigen::Vector2d& p3 = outline[(i + 2) % n];
+    // Knot spacing by the square root of the chord length (centripetal parametrisation).
+    const double t1 = std::sqrt((p1 - p0).norm());
+    const double t2 = t1 + std::sqrt((p2 - p1).norm());
+    const double t3 = t2 + std::sqrt((p3 - p2).norm());
+    if (!(t1 > 0.0 && t2 > t1 && t3 > t2)) {
+      return outline;
+    }
+    for (int k = 0; k < subdivisions; ++k) {
+      const double t = t1 + (t2 - t1) * static_cast<double>(k) / static_cast<double>(subdivisions);
+      // The curve's pyramid of linear blends between the knots, for the segment p1 → p2.
+      const Eigen::Vector2d a1 = ((t1 - t) * p0 + t * p1) / t1;
+      const Eigen::Vector2d a2 = ((t2 - t) * p1 + (t - t1) * p2) / (t2 - t1);
+      const Eigen::Vector2d a3 = ((t3 - t) * p2 + (t - t2) * p3) / (t3 - t2);
+      const Eigen::Vector2d b1 = ((t2 - t) * a1 + t * a2) / t2;
+      const Eigen::Vector2d b2 = ((t3 - t) * a2 + (t - t1) * a3) / (t3 - t1);
+      curve.push_back(((t2 - t) * b1 + (t - t1) * b2) / (t2 - t1));
+    }
+  }
+  return curve;
+}
+
 }  // namespace detail
 
 /// The servo target of a joint that others mimic is its angle plus this (the mean of the mimics' offsets over
@@ -148,6 +191,10 @@ class MjcfWriter {
         throw std::invalid_argument("kickdyn::sim::mjcfScene: sole '" + sole.link +
                                     "' names no link or has fewer than 3 outline points");
       }
+    }
+    if (options_.ball_hull_subdivisions < 1 || options_.ball_hull_subdivisions > 64) {
+      throw std::invalid_argument("kickdyn::sim::mjcfScene: ball_hull_subdivisions = " +
+                                  std::to_string(options_.ball_hull_subdivisions) + " must be in [1, 64]");
     }
     for (const auto& joint : robot_.joints) {
       if (joint.child == options_.base_link) {
@@ -283,8 +330,10 @@ class MjcfWriter {
     out_ += "  <asset>\n";
     for (const auto& sole : options_.soles) {
       std::string vertices;
+      std::vector<Eigen::Vector2d> edge = smoothOutline(sole.outline, options_.ball_hull_subdivisions);
+      edge.insert(edge.end(), sole.ball_edge.begin(), sole.ball_edge.end());
       for (const double z : {0.0, options_.sole_box_height}) {
-        for (const auto& point : sole.outline) {
+        for (const auto& point : edge) {
           vertices += (vertices.empty() ? "" : " ") + numbers({point.x(), point.y(), z});
         }
       }
