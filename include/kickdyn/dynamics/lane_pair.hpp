@@ -2,7 +2,8 @@
 /// Two quantities that undergo the same operations, processed together: the derivative passes
 /// (wrench_derivative_pass.hpp) carry the motion as the pairs (ω, ω̇), (v, a), the subtree sums as (p, f), (L, n)
 /// and (J, dJ), and the ZMP-only pass a joint's ∂/∂θ and ∂/∂θ̇ columns as one pair, so that each rotation across a
-/// joint, cross product and parallel-axis shift is done once for both, in one SSE2 packet for double.
+/// joint, cross product and parallel-axis shift is done once for both: one SSE2 packet for double, the low half of one
+/// for float (GCC/Clang vector types), two scalars otherwise.
 ///
 /// Storage: a pair of 3-vectors is a LanePairStorage<Scalar, 3> (model/workspace.hpp; column k = component k of
 /// both), a pair of symmetric matrices a LanePairStorage<Scalar, 6> (columns xx, yy, zz, xy, xz, yz). Every operation
@@ -61,6 +62,26 @@ struct LanePair<double> {
   EIGEN_ALWAYS_INLINE void store(double* data) const { *reinterpret_cast<UnalignedPacket*>(data) = v; }
   EIGEN_ALWAYS_INLINE double low() const { return v[0]; }
   EIGEN_ALWAYS_INLINE double high() const { return v[1]; }
+  friend EIGEN_ALWAYS_INLINE LanePair operator+(const LanePair& a, const LanePair& b) { return {a.v + b.v}; }
+  friend EIGEN_ALWAYS_INLINE LanePair operator-(const LanePair& a, const LanePair& b) { return {a.v - b.v}; }
+  friend EIGEN_ALWAYS_INLINE LanePair operator*(const LanePair& a, const LanePair& b) { return {a.v * b.v}; }
+};
+
+/// Float: the two lanes as a 64-bit vector (GCC and Clang keep it in the low half of an SSE register).
+template <>
+struct LanePair<float> {
+  typedef float Packet __attribute__((vector_size(8), __may_alias__));
+  typedef float UnalignedPacket __attribute__((vector_size(8), __may_alias__, aligned(4)));
+  Packet v;
+
+  static EIGEN_ALWAYS_INLINE LanePair both(const float& x) { return {Packet{x, x}}; }
+  static EIGEN_ALWAYS_INLINE LanePair lanes(const float& lo, const float& hi) { return {Packet{lo, hi}}; }
+  static EIGEN_ALWAYS_INLINE LanePair load(const float* data) {
+    return {*reinterpret_cast<const UnalignedPacket*>(data)};
+  }
+  EIGEN_ALWAYS_INLINE void store(float* data) const { *reinterpret_cast<UnalignedPacket*>(data) = v; }
+  EIGEN_ALWAYS_INLINE float low() const { return v[0]; }
+  EIGEN_ALWAYS_INLINE float high() const { return v[1]; }
   friend EIGEN_ALWAYS_INLINE LanePair operator+(const LanePair& a, const LanePair& b) { return {a.v + b.v}; }
   friend EIGEN_ALWAYS_INLINE LanePair operator-(const LanePair& a, const LanePair& b) { return {a.v - b.v}; }
   friend EIGEN_ALWAYS_INLINE LanePair operator*(const LanePair& a, const LanePair& b) { return {a.v * b.v}; }
