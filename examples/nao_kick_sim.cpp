@@ -9,12 +9,13 @@
 //                [--no-early-touchdown]
 //                [--lqr-error-weight Q] [--lqr-velocity-weight Q] [--lqr-acceleration-weight Q] [--lqr-jerk-weight R]
 //                [--lqr-horizon K] [--target-zmp X,Y] [--steep-target-zmp-x X] [--shift-duration S]
-//                [--return-duration S] [--joint-rate-scale K] [--command-rate-scale K]
+//                [--return-duration S] [--return-cap-fraction F] [--joint-rate-scale K] [--command-rate-scale K]
 //                [--ball-front-contour] [--ball-hull-subdivisions N]
 //
 // The engine options set KickEngineConfig fields (engine_config.hpp; unset: the engine's defaults): the LQR's
 // weights and horizon (lqr.*), target_zmp (for a left support sole, mirrored like --ball), steep.target_zmp_x (50°
-// and 80° kicks), shift_duration, return_duration, joint_rate_scale, command_rate_scale. The scene options:
+// and 80° kicks), shift_duration, return_duration, geometry.return_cap_fraction (the kick foot's return to its start
+// pose: at most this fraction of T), joint_rate_scale, command_rate_scale. The scene options:
 // KickSimulationConfig::ball_meets_front_contour, SceneOptions::ball_hull_subdivisions.
 //
 // Writes DIR/nao_kick_sim.csv (per motion cycle: phase, torso tilt, COP, the engine's estimated and demanded ZMP,
@@ -122,6 +123,8 @@ int main(int argc, char** argv) {
   app.add_option("--steep-target-zmp-x", engine.steep.target_zmp_x, "target ZMP x of the 50/80 deg kicks [m]");
   app.add_option("--shift-duration", engine.shift_duration, "ZMP shift into the support sole [s]");
   app.add_option("--return-duration", engine.return_duration, "ZMP return between the feet [s]");
+  app.add_option("--return-cap-fraction", engine.geometry.return_cap_fraction,
+                 "the kick foot's return to its start pose takes at most this fraction of T");
   app.add_option("--joint-rate-scale", engine.joint_rate_scale,
                  "start() slows the kick while its joint rates exceed this fraction of the limits (100: off)");
   app.add_option("--command-rate-scale", engine.command_rate_scale,
