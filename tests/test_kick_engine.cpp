@@ -54,11 +54,17 @@ KickRequest<Scalar> requestFor(KickFoot foot, double x, double y, double degrees
 // Tolerances stated in docs/engine.md.
 constexpr double kSupportMargin = 0.004;     // the true ZMP stays ≥ 4 mm inside the support polygon
 constexpr double kFootTolerance = 0.003;     // kick foot within 3 mm of its (delayed) demand
-constexpr double kSpeedTolerance = 0.03;     // contact speed within 3 % of the trajectory's speed at contact
-// The trajectory's speed where it crosses the contact line, measured by runKick on 1 ms samples (the first sample
-// past the line: up to 1 ms late at ~10 m/s² along the curve there), within 2 % of the curve's exact contact speed,
-// which is the requested v unless the reach lowered it (tests/test_kick_foot_trajectory.cpp checks it to 1e-4).
-constexpr double kCurveSpeedTolerance = 0.02;
+constexpr double kSpeedTolerance = 0.03;     // foot speed at contact within 3 % of its demand's over that cycle
+// The trajectory's speed where it crosses the contact line, found by runKick on 1 ms samples and bisection to 1 µs,
+// against the curve's own contact speed (its bisection on the ball segment, tests/test_kick_foot_trajectory.cpp
+// checks it against a central difference): two searches of the same crossing.
+constexpr double kCurveSpeedTolerance = 1e-3;
+// The commanded joint rates (backward differences of consecutive commands / Δt, every joint, every cycle) stay
+// within joint_rate_scale · v_max of what start() planned plus this much of v_max: start() predicts them with the COM
+// on the target ZMP, the run's balancer moves the COM a little and the LQR adds its offsets to the support leg
+// (measured: the run's peak up to 0.06 v_max above the prediction, LQR 0° at the kick knee; docs/engine.md). Still
+// below the per-cycle limiter (command_rate_scale 1), which must never engage.
+constexpr double kRateTolerance = 0.07;
 // nao_kick's default --ball: the kick sole passes the support sole ~16 mm apart (at y = −0.07 they overlapped).
 constexpr std::array<double, 2> kDefaultBall = {0.15, -0.09};
 // An 80° ball (right foot; mirrored): in front of the support foot's inner toe, see directionCases().
@@ -79,13 +85,31 @@ void checkCompletedKick(const kickdyn::KickRunSummary<double>& summary, const Ki
   CHECK(summary.min_support_margin > 0.0);
   CHECK(summary.max_foot_error < kFootTolerance);
   CHECK(summary.contact);
-  CHECK(summary.ball_contact_speed == Approx(summary.trajectory_contact_speed).epsilon(kSpeedTolerance));
+  // The plant's foot speed at the first sample past the ball (a backward difference over one cycle) against the
+  // demands' speed over that same cycle: where the curve turns right after the ball (the steep kicks' λ2 = 0) its
+  // speed changes by several per cent within a cycle (docs/engine.md).
+  CHECK(summary.ball_contact_speed == Approx(summary.sampled_demand_contact_speed).epsilon(kSpeedTolerance));
+  CHECK(summary.sampled_demand_contact_speed == Approx(summary.trajectory_contact_speed).epsilon(0.1));
   const auto& trajectory = engine.trajectory();
   CHECK(summary.trajectory_contact_speed == Approx(trajectory.contactSpeed()).epsilon(kCurveSpeedTolerance));
   if (!trajectory.speedReduced()) {
     CHECK(trajectory.contactSpeed() == Approx(trajectory.requestedSpeed()).epsilon(1e-4));
   }
   CHECK(engine.footClearance().distance >= engine.config().geometry.foot_clearance);
+  // The joints within the motors' speeds: start() re-timed the curve (T a lower bound, v lowered only where the
+  // joints at the ball need it), so the limiter never holds a command back.
+  const auto& config = engine.config();
+  CHECK(engine.jointRateRatio() <= 1.0);
+  CHECK(summary.max_command_rate_ratio <= config.joint_rate_scale + kRateTolerance);
+  CHECK(summary.rate_limited_cycles == 0);
+  CHECK(engine.kickDuration() >= trajectory.requestedDuration() - 1e-12);
+  CHECK(engine.kickDuration() <= config.max_kick_duration);
+  CHECK(trajectory.contactSpeed() <= trajectory.requestedSpeed() * (1 + 1e-4));
+  if (!engine.speedCappedByJointRates() && !trajectory.speedReduced()) {
+    // The request's v (after the steep profile's cap) is kicked.
+    const double requested = std::min(1.0, engine.steepKick() ? config.steep.max_speed : 1.0);
+    CHECK(trajectory.contactSpeed() == Approx(requested).epsilon(1e-4));
+  }
 }
 
 }  // namespace
@@ -404,13 +428,15 @@ TEST_CASE("kick engine: steep inward kicks use the steep profile, capped speed, 
     CHECK_FALSE(engine.steepDirection(KickRequest<double>::directionFromDegrees(-mirror * 50.0)));
     REQUIRE(engine.start(requestFor<double>(foot, kDefaultBall[0], kDefaultBall[1], 0.0)) == Status::Ok);
     CHECK_FALSE(engine.steepKick());
-    CHECK(engine.trajectory().requestedSpeed() == Approx(1.0));
+    CHECK(engine.trajectory().requestedSpeed() <= 1.0);
     // A refused steep kick leaves the started kick's profile.
     CHECK(engine.start(requestFor<double>(foot, 0.15, -0.08, 50.0)) != Status::Ok);
     CHECK_FALSE(engine.steepKick());
     REQUIRE(engine.start(requestFor<double>(foot, 0.215, -0.06, 50.0)) == Status::Ok);
     CHECK(engine.steepKick());
-    CHECK(engine.trajectory().requestedSpeed() == Approx(config.steep.max_speed));
+    // Capped by the profile, and maybe lowered further by start()'s re-timing for the joint rates.
+    CHECK(engine.trajectory().requestedSpeed() <= config.steep.max_speed);
+    CHECK(engine.trajectory().requestedSpeed() >= 0.8 * config.steep.max_speed);
     // The ZMP plan ends its shift at the steep profile's target.
     const auto shifted = engine.demandedZmp(static_cast<Eigen::Index>(std::lround(engine.shiftDuration() / engine.cycleTime())) + 1);
     CHECK(shifted.x() == Approx(config.steep.target_zmp_x).margin(1e-9));
@@ -463,10 +489,11 @@ TEST_CASE("kick engine: an 80° kick rolls the kick sole only far from the ball,
       const Eigen::Vector3d ankle = sole.translation + foot_height * sole.rotation.col(2);
       CHECK((ankle - curve - foot_height * Eigen::Vector3d::UnitZ()).norm() < kFootTolerance);
       // Flat at the ball (the paper's contact model): start() holds its 46 samples there to near_ball_roll (1 mrad);
-      // between them and with the balancer's COM the run may roll a little more (measured: 5.2 mrad in one cycle,
-      // which moves the toe's contact point by 0.2 mm).
+      // between them and with the balancer's COM the run may roll a little more at the zone's outer edge, λ1/2 before
+      // b (measured: 5.2 mrad with the paper's timing; 15.8 mrad in one cycle of the curve re-timed for the joint
+      // rates, v 0.39 m/s, which tilts the toe's contact point by 0.6 mm).
       if ((curve.head<2>() - trajectory.ballReference()).norm() <= near_ball) {
-        CHECK(roll <= 0.01);
+        CHECK(roll <= 0.02);
       }
       if (roll <= config.sole_roll.near_ball_roll) continue;
       ++rolled;

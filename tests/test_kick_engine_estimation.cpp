@@ -1,6 +1,6 @@
 // The kick engine's joint-motion estimate and joint rates on the built-in plant: the Kalman estimator of Sect. 3.1
 // against the delayed command (both against the plant's true motion), rejected and diverging sensors, the foot
-// speed capped by the joints' velocity limits in start() and the per-cycle rate limit as a safety net.
+// re-timed by start() for the joints' velocity limits and the per-cycle rate limit as a safety net.
 #include <catch2/catch.hpp>
 
 #include "kickdyn/engine/kick_run.hpp"
@@ -70,43 +70,62 @@ RateRun runMeasuringRates(KickEngine<double>& engine, unsigned seed) {
 
 }  // namespace
 
-TEST_CASE("start() reports the joint rates of the kick; its speed cap never makes them worse", "[engine][rates]") {
+TEST_CASE("start() re-times the kick so that the commanded joint rates stay within the motors' speeds",
+          "[engine][rates]") {
   for (const BalancerKind balancer : {BalancerKind::Preview, BalancerKind::Lqr}) {
     CAPTURE(balancer == BalancerKind::Lqr ? "lqr" : "preview");
-    // The prediction alone (no rebuild) against the commands of the run: the default 1 m/s kick is faster than
-    // the URDF5 limits allow somewhere.
-    KickEngineConfig<double> predict_only = configWith(balancer, KickFoot::Right, JointEstimateKind::Kalman);
-    predict_only.joint_rate_scale = 1;
-    predict_only.joint_rate_attempts = 0;
-    KickEngine<double> uncapped(predict_only);
+    // The paper's timing (no re-timing, no limiter): the default 1 m/s kick is faster than the URDF5 limits allow,
+    // at the kick ankle while the foot passes the ball (measured 1.48 v_max).
+    KickEngineConfig<double> paper_timing = configWith(balancer, KickFoot::Right, JointEstimateKind::Kalman);
+    paper_timing.joint_rate_scale = 1;
+    paper_timing.joint_rate_attempts = 0;
+    paper_timing.command_rate_scale = 100;
+    KickEngine<double> uncapped(paper_timing);
     REQUIRE(uncapped.start(defaultRequest(KickFoot::Right)) == Status::Ok);
     CHECK_FALSE(uncapped.speedCappedByJointRates());
+    CHECK(uncapped.kickDuration() == Approx(0.9).margin(1e-12));
+    CHECK(uncapped.jointRatePeakSegment() == 2);  // the ball segment
     const RateRun fast = runMeasuringRates(uncapped, 3U);
-    CHECK(fast.summary.rate_limited_cycles == 0);  // the default limiter (100 v_max) is a jump guard only
-    CHECK(fast.peak_rate_ratio > 1.0);
-    // The prediction against the run's commands (the run's COM comes from the balancer, the prediction's is fixed).
-    CHECK(uncapped.jointRateRatio() == Approx(fast.peak_rate_ratio).epsilon(0.5));
+    CHECK(fast.summary.rate_limited_cycles == 0);
+    CHECK(fast.peak_rate_ratio > 1.3);
+    // The prediction (COM fixed on the target ZMP) against the run's commands (the balancer's COM, the LQR's
+    // offsets), independently differenced here.
+    CHECK(uncapped.jointRateRatio() == Approx(fast.peak_rate_ratio).epsilon(0.1));
+    CHECK(fast.summary.max_command_rate_ratio == Approx(fast.peak_rate_ratio).epsilon(1e-9));
 
-    KickEngineConfig<double> capping = predict_only;
-    capping.joint_rate_scale = 0.85;
-    capping.joint_rate_attempts = 8;
-    KickEngine<double> engine(capping);
+    // The defaults: re-timed to joint_rate_scale (0.9) of v_max, the limiter at 1 v_max.
+    const KickEngineConfig<double> defaults = configWith(balancer, KickFoot::Right, JointEstimateKind::Kalman);
+    KickEngine<double> engine(defaults);
     REQUIRE(engine.start(defaultRequest(KickFoot::Right)) == Status::Ok);
-    CHECK(engine.jointRateRatio() * 0.85 <= uncapped.jointRateRatio() * (1 + 1e-12));
-    CHECK(engine.trajectory().contactSpeed() <= 1.0 + 1e-4);
-    WARN("predicted peak joint rate " << uncapped.jointRateRatio() << " v_max at " << uncapped.jointRatePeakCoordinate()
-                                      << ", in the run " << fast.peak_rate_ratio << " v_max; with the cap: "
-                                      << engine.jointRateRatio() * 0.85 << " v_max at "
-                                      << engine.jointRatePeakCoordinate() << ", contact speed "
-                                      << engine.trajectory().contactSpeed() << " m/s, capped "
-                                      << engine.speedCappedByJointRates());
-    const auto summary = kickdyn::runKick(engine, 3U);
-    CHECK(summary.demanded_contact_speed == Approx(engine.trajectory().contactSpeed()).epsilon(1e-12));
+    CHECK(engine.unretimedJointRateRatio() * defaults.joint_rate_scale ==
+          Approx(uncapped.jointRateRatio()).epsilon(1e-9));
+    CHECK(engine.jointRateRatio() <= 1.0);
+    // At the ball only v acts: the contact speed is lowered (reported), the other segments are slowed.
+    CHECK(engine.speedCappedByJointRates());
+    CHECK(engine.trajectory().contactSpeed() < 0.7);
+    CHECK(engine.trajectory().contactSpeed() > 0.5);
+    CHECK(engine.kickDuration() > 0.95);
+    CHECK(engine.kickDuration() == Approx(engine.trajectory().duration()).margin(1e-12));
+    CHECK(engine.trajectory().requestedDuration() == Approx(0.9).margin(1e-12));
+    CHECK(engine.trajectory().segmentStretch()(2) == 1.0);
+    WARN("default kick, " << (balancer == BalancerKind::Lqr ? "LQR" : "preview") << ": paper's timing "
+                          << uncapped.jointRateRatio() << " v_max predicted at " << uncapped.jointRatePeakCoordinate()
+                          << ", " << fast.peak_rate_ratio << " v_max in the run; re-timed "
+                          << engine.jointRateRatio() * defaults.joint_rate_scale << " v_max predicted at "
+                          << engine.jointRatePeakCoordinate() << " (segment " << engine.jointRatePeakSegment()
+                          << "), T " << engine.kickDuration() << " s, contact speed "
+                          << engine.trajectory().contactSpeed() << " m/s");
+    const RateRun run = runMeasuringRates(engine, 3U);
+    CHECK(run.summary.status == Status::Ok);
+    CHECK(run.summary.rate_limited_cycles == 0);
+    CHECK(run.peak_rate_ratio <= defaults.joint_rate_scale + 0.07);
+    CHECK(run.summary.demanded_contact_speed == Approx(engine.trajectory().contactSpeed()).epsilon(1e-12));
+    CHECK(run.summary.kick_duration == Approx(engine.kickDuration()).margin(1e-12));
   }
 }
 
 TEST_CASE("the per-cycle rate limit holds commands to the velocity limits when it engages", "[engine][rates]") {
-  // Crafted: the limiter at 20 % of v_max, below what start() planned for (joint_rate_scale 0.85).
+  // Crafted: the limiter at 20 % of v_max, below what start() planned for (joint_rate_scale 0.9).
   KickEngineConfig<double> config = configWith(BalancerKind::Preview, KickFoot::Right, JointEstimateKind::Kalman);
   config.command_rate_scale = 0.2;
   KickEngine<double> engine(config);

@@ -152,19 +152,18 @@ struct KickEngineConfig {
   int reach_attempts = 8;                ///< ... else the strike circle moves forward, at most this many builds
   Scalar reach_shift = Scalar(0.01);     ///< ... by this much per build [m]
   int ik_iterations = 3;                 ///< bound on the COM-IK steps per cycle (warm-started)
-  /// start() lowers the foot speed v while the joint rates of the kick phase, predicted by the COM IK at every
-  /// cycle of the curve, exceed this fraction of the joints' velocity limits (URDF5: 4.16 rad/s for the roll
-  /// joints and HipYawPitch, 6.40 rad/s for the leg pitch joints), like the reach cap: the request's v is an upper
-  /// bound, and the curve with the smallest peak found is kept. In (0, 100]; default 100 (off): for the default
-  /// 1 m/s kick (T = 0.9 s) the peak, 1.5 v_max at the kick ankle, is not where v acts, and lowering v made it
-  /// worse (docs/engine.md, "Joint rates in start()").
-  Scalar joint_rate_scale = Scalar(100);
+  /// start() re-times the kick-foot trajectory while the joint rates of the kick phase, predicted by the COM IK at
+  /// every cycle of the curve, exceed this fraction of the joints' velocity limits (URDF5, the motors' no-load
+  /// speeds: 4.16 rad/s for the roll joints and HipYawPitch, 6.40 rad/s for the leg pitch joints): segments away
+  /// from the ball are slowed (the kick lasts longer than the request's T), and the contact speed v is lowered only
+  /// when the joints at the ball need it (docs/engine.md, "Joint rates in start()"). In (0, 100]; default 0.9: the
+  /// commands of the run stay below 0.95 v_max on the test grid (measured, docs/engine.md), under the limiter below.
+  Scalar joint_rate_scale = Scalar(0.9);
   int joint_rate_attempts = 8;           ///< ... at most this many rebuilds of the curve
   /// Safety net in every cycle: no command moves a joint faster than this fraction of its velocity limit (the
-  /// abort blend included); telemetry.rate_limited_joints counts the joints held back. In (0, 100]; default 100
-  /// (a jump guard only): at 1 the default kick would be limited (branch wip/kalman-engine-rate-limits: the kick
-  /// foot lagged 56 mm, the LQR kick aborted) because start() cannot yet keep it within the limits.
-  Scalar command_rate_scale = Scalar(100);
+  /// abort blend included); telemetry.rate_limited_joints counts the joints held back. In (0, 100]; default 1: the
+  /// motors cannot go faster, and the kicks start() re-timed stay below it (none of the test grid is held back).
+  Scalar command_rate_scale = Scalar(1);
   JointEstimateKind joint_estimate = JointEstimateKind::Kalman;
   /// The Kalman estimator's parameters (see engineEstimatorParameters()). The engine overwrites cycle_time,
   /// command_delay_cycles (0: it hands over the command arriving at the joints), the joint limits, limit_margin

@@ -10,8 +10,10 @@
 ///
 /// Joint-motion estimate used for the ZMP (docs/engine.md): by default the Kalman estimator of Sect. 3.1
 /// (SupportLegJointMotionEstimator: the support leg's filter takes the torso gyro); JointEstimateKind::DelayedCommand
-/// is the delayed command with backward differences and a low-pass offset. start() caps the foot speed so that the
-/// joint rates stay within the velocity limits; a per-cycle rate limit on the commands is the safety net. The kick
+/// is the delayed command with backward differences and a low-pass offset. start() re-times the kick-foot trajectory
+/// so that the joint rates stay within the velocity limits (segments slowed, the request's T a lower bound; the
+/// contact speed lowered only where the joints at the ball need it); a per-cycle rate limit on the commands is the
+/// safety net. The kick
 /// sole stays flat (the paper's constant foot orientation) except in the wind-up of 80° kicks (KickSoleRoll).
 #pragma once
 
@@ -77,8 +79,10 @@ class KickEngine {
   /// (steepDirection()) is built with config().steep: its λ1, λ2, support-leg margin, target ZMP x and forward lean,
   /// and v capped at steep.max_speed (trajectory().requestedSpeed() is then the capped speed); one pointing at least
   /// sole_roll.min_inward_angle inwards (80°) also lets the kick sole roll where the ankle roll binds (KickSoleRoll,
-  /// profile().sole_roll). Planning: KickReachSearch (kick_reach_search.hpp). The engine must be idle, done or
-  /// aborted-and-settled.
+  /// profile().sole_roll). Planning: KickReachSearch (kick_reach_search.hpp), which also re-times the curve for the
+  /// joints' velocity limits (joint_rate_scale): the request's duration T is then a lower bound, kickDuration() =
+  /// trajectory().duration() is what is kicked, and the contact speed may be lowered (speedCappedByJointRates()).
+  /// The engine must be idle, done or aborted-and-settled.
   Status start(const KickRequest<Scalar>& request) noexcept;
 
   /// The last started kick used config().steep (a steep inward kick; its v capped at steep.max_speed).
@@ -98,12 +102,16 @@ class KickEngine {
     return joint < 0 ? nullptr : ik_.kickLeg().jointNames()[static_cast<std::size_t>(joint)].c_str();
   }
   Scalar reachFailureTime() const noexcept { return search_.failureTime(); }
-  /// The started kick's largest predicted joint rate as a fraction of joint_rate_scale · v_max (≤ 1 once start()
-  /// succeeded), the coordinate where it occurs, and whether start() lowered the foot speed for it
-  /// (trajectory().contactSpeed() is then the capped speed, trajectory().requestedSpeed() the request's).
+  /// The started kick's largest predicted joint rate as a fraction of joint_rate_scale · v_max (≤ 1 when the
+  /// re-timing succeeded), the coordinate where it occurs, the trajectory segment (0 … 4: Δ0 … Δ4, 2 = the ball
+  /// segment), and whether start() lowered the contact speed for it (trajectory().contactSpeed() is then the capped
+  /// speed, trajectory().requestedSpeed() the request's). unretimedJointRateRatio(): the same ratio of the curve
+  /// with the paper's timing for the request's T and v, before start() re-timed it.
   Scalar jointRateRatio() const noexcept { return search_.jointRateRatio(); }
   const std::string& jointRatePeakCoordinate() const noexcept { return model_.coordinateName(search_.jointRatePeak()); }
+  int jointRatePeakSegment() const noexcept { return search_.jointRatePeakSegment(); }
   bool speedCappedByJointRates() const noexcept { return search_.speedCappedByJointRates(); }
+  Scalar unretimedJointRateRatio() const noexcept { return search_.unretimedJointRateRatio(); }
   /// The kick sole's closest approach to the support sole while low on the last built curve (foot_clearance.hpp).
   const FootClearance<Scalar>& footClearance() const noexcept { return search_.footClearance(); }
   /// The started kick's largest roll of the kick sole predicted by start() [rad] (0 with the sole flat, KickSoleRoll)
@@ -144,6 +152,8 @@ class KickEngine {
   const VectorX& estimatedAccelerations() const noexcept { return estimate_qdd_; }
   /// The largest command step per cycle of each joint: command_rate_scale · v_max · Δt [rad].
   const VectorX& maxCommandStep() const noexcept { return max_command_step_; }
+  /// The joints' velocity limits v_max (URDF5; the largest Scalar for a joint without one) [rad/s], model order.
+  const VectorX& velocityLimits() const noexcept { return velocity_limit_; }
   /// The Kalman estimator (updated every cycle with JointEstimateKind::Kalman).
   const SupportLegJointMotionEstimator<Scalar>& estimator() const noexcept { return estimator_; }
   const KickFootTrajectory<Scalar>& trajectory() const noexcept { return trajectory_; }
@@ -163,6 +173,8 @@ class KickEngine {
   Eigen::Index kickLinkIndex() const noexcept { return kick_sole_link_; }
   Eigen::Index torsoLinkIndex() const noexcept { return torso_link_; }
   Scalar shiftDuration() const noexcept { return config_.shift_duration; }
+  /// The duration of the started kick's Kick phase, trajectory().duration() [s]: the request's T, or longer where
+  /// start() stretched segments to keep the joint rates within joint_rate_scale · v_max (T is a lower bound).
   Scalar kickDuration() const noexcept { return kick_duration_; }
   /// Shift + kick + return + settle [s].
   Scalar totalDuration() const noexcept {

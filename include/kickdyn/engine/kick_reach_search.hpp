@@ -2,7 +2,9 @@
 /// The kick engine's start()-time planning (docs/engine.md, "Starting a kick"): builds the kick-foot trajectory and
 /// checks it against what the trajectory's reach sphere does not know — the NAO's joint limits, the stretched knee,
 /// the feet colliding, the rolled sole (KickSoleRoll) — by running every sample through the COM IK as the kick phase
-/// will; shortens the wind-up and rebuilds while it fails; then caps the foot speed by the predicted joint rates.
+/// will; shortens the wind-up and rebuilds while it fails; then re-times the curve so that the predicted joint rates
+/// stay within the motors' speeds (segments stretched, the contact speed lowered only where the ball segment itself
+/// is too fast).
 ///
 /// Frames and units: the engine's support-sole frame, SI units. The geometry is the right-foot description
 /// (KickGeometry), the model and the IK are those of the engine. start()-time code: noexcept, allocation-free
@@ -86,12 +88,14 @@ class KickReachSearch {
         rate_q_(VectorX::Zero(coordinates)),
         rate_previous_(VectorX::Zero(coordinates)) {}
 
-  /// Builds `trajectory` for `request` so that its whole kick phase is reachable (buildReachable), then lowers the
-  /// contact speed while the predicted joint rates exceed joint_rate_scale of the limits (capSpeedByJointRates).
+  using Stretch = typename KickFootTrajectory<Scalar>::Stretch;
+
+  /// Builds `trajectory` for `request` so that its whole kick phase is reachable (buildReachable), then re-times it
+  /// while the predicted joint rates exceed joint_rate_scale of the limits (retimeForJointRates).
   /// Statuses: the trajectory's, FeetCollide, Unreachable.
   Status plan(const Context& context, const KickRequest<Scalar>& request, KickFootTrajectory<Scalar>& trajectory) noexcept {
-    const Status status = buildReachable(context, request, trajectory);
-    return status == Status::Ok ? capSpeedByJointRates(context, request, trajectory) : status;
+    const Status status = buildReachable(context, request, Stretch::Ones(), trajectory);
+    return status == Status::Ok ? retimeForJointRates(context, request, trajectory) : status;
   }
 
   /// How far the strike circle's centre was moved (along the kick direction) for the last planned kick [m].
@@ -100,11 +104,14 @@ class KickReachSearch {
   /// last tried curve [s]; −1 when the joint limits did not fail.
   int failureJoint() const noexcept { return failure_joint_; }
   Scalar failureTime() const noexcept { return failure_time_; }
-  /// The largest predicted joint rate as a fraction of joint_rate_scale · v_max, its coordinate, whether v was
-  /// lowered for it.
+  /// The largest predicted joint rate of the planned curve as a fraction of joint_rate_scale · v_max, its
+  /// coordinate, the trajectory segment (0 … 4, Δ0 … Δ4) it is in, and whether v was lowered for it.
   Scalar jointRateRatio() const noexcept { return joint_rate_ratio_; }
   Eigen::Index jointRatePeak() const noexcept { return joint_rate_peak_; }
+  int jointRatePeakSegment() const noexcept { return joint_rate_peak_segment_; }
   bool speedCappedByJointRates() const noexcept { return speed_capped_; }
+  /// The same ratio of the first curve, before any re-timing (the paper's timing for T and v).
+  Scalar unretimedJointRateRatio() const noexcept { return unretimed_ratio_; }
   /// The kick sole's closest approach to the support sole while low on the last built curve (flat outline).
   const FootClearance<Scalar>& footClearance() const noexcept { return foot_clearance_; }
   /// The largest |roll| of the kick sole over the samples of the last accepted curve [rad] (KickSoleRoll).
@@ -126,7 +133,7 @@ class KickReachSearch {
   /// shorter wind-up) and the curve is rebuilt, at most reach_attempts times. A curve on which the kick sole comes
   /// closer than geometry.foot_clearance to the support sole while lower than geometry.foot_clearance_height is
   /// refused with FeetCollide (foot_clearance.hpp).
-  Status buildReachable(const Context& c, const KickRequest<Scalar>& request,
+  Status buildReachable(const Context& c, const KickRequest<Scalar>& request, const Stretch& stretch,
                         KickFootTrajectory<Scalar>& trajectory) noexcept {
     const KickEngineConfig<Scalar>& config = c.config;
     KickGeometry<Scalar> geometry = c.profile.geometry;
@@ -152,9 +159,12 @@ class KickReachSearch {
     const Scalar margin = config.reach_joint_margin;
     failure_joint_ = -1;
     for (int attempt = 0; attempt < config.reach_attempts; ++attempt) {
-      const Status status = trajectory.build(geometry, request);
+      const Status status = trajectory.build(geometry, request, stretch);
       if (status != Status::Ok) {
         return attempt == 0 ? status : Status::Unreachable;
+      }
+      if (!(trajectory.duration() <= config.max_kick_duration)) {
+        return Status::DurationTooShort;  // stretched beyond the ZMP plan (retimeForJointRates stops there)
       }
       // The kick sole must not pass through the support sole while it is low (both outlines in the support frame,
       // the kick foot keeping the support foot's orientation).
@@ -261,58 +271,94 @@ class KickReachSearch {
     geometry.strike_centre_shift.y() += flip * shift * d.y();
   }
 
-  /// Lowers the contact speed of the built curve while the predicted joint rates of its kick phase exceed
-  /// joint_rate_scale of the velocity limits: v ← v / (1.01·ratio) (the rates near the ball scale with v), at most
-  /// joint_rate_attempts rebuilds. A lower v lengthens the ball segment and the swing (Δ4 = 4‖r5 − r4‖/v) and so
-  /// speeds up the rest of the fixed T: where the peak is not near the ball the ratio does not fall (measured for
-  /// the default kick, docs/engine.md). The curve with the smallest ratio found is kept (rebuilt if a later one was
-  /// refused), so the cap never refuses a kick the reach check accepted and never makes the rates worse.
-  Status capSpeedByJointRates(const Context& c, const KickRequest<Scalar>& request,
-                              KickFootTrajectory<Scalar>& trajectory) noexcept {
-    KickRequest<Scalar> capped = request;
+  /// Re-times the built curve while the predicted joint rates of its kick phase exceed joint_rate_scale of the
+  /// velocity limits (a velocity-limited time scaling, segment by segment). Each trajectory segment Δi has its own
+  /// peak ratio ρi (predictJointRates). A segment away from the ball (the lift to s1, the swing from s1 to the ball,
+  /// the follow-through to s2, the return) is slowed: its duration is stretched by ρi / kRetimeTarget (the rates in
+  /// a segment fall about as its duration grows; its neighbours' shapes change a little, hence the iteration). The
+  /// ball segment is timed by the contact speed v (Δ2 = (λ1 + λ2)/v), so its rates scale with v alone: only when it
+  /// is too fast is v lowered, v ← v·kRetimeTarget/ρ2, and the free segments the lower v squeezes into T are
+  /// stretched back by the next step. A step whose curve fails buildReachable's checks or is not better falls back
+  /// to the best curve so far with v alone lowered by its peak ratio. At most joint_rate_attempts rebuilds, the
+  /// kicked duration at most max_kick_duration; the curve with the smallest peak is kept (rebuilt if a later one
+  /// was refused), so re-timing never refuses a kick the reach check accepted and never makes its rates worse.
+  Status retimeForJointRates(const Context& c, const KickRequest<Scalar>& request,
+                             KickFootTrajectory<Scalar>& trajectory) noexcept {
+    KickRequest<Scalar> retimed = request;
+    Stretch stretch = Stretch::Ones();
     speed_capped_ = false;
-    Scalar best_ratio = predictedJointRateRatio(c, trajectory);
+    predictJointRates(c, trajectory);
+    unretimed_ratio_ = joint_rate_ratio_;
+    Scalar best_ratio = joint_rate_ratio_;
     Scalar best_speed = request.speed;
+    Stretch best_stretch = stretch;
     Eigen::Index best_peak = joint_rate_peak_;
+    int best_segment = joint_rate_peak_segment_;
     bool last_is_best = true;
-    joint_rate_ratio_ = best_ratio;
-    for (int attempt = 0; attempt < c.config.joint_rate_attempts && joint_rate_ratio_ > Scalar(1); ++attempt) {
-      capped.speed = std::min(capped.speed, trajectory.contactSpeed()) / (Scalar(1.01) * joint_rate_ratio_);
-      if (buildReachable(c, capped, trajectory) != Status::Ok) {
-        last_is_best = false;
-        break;
+    bool fall_back = false;
+    for (int attempt = 0; attempt < c.config.joint_rate_attempts && (fall_back || joint_rate_ratio_ > Scalar(1));
+         ++attempt) {
+      if (fall_back) {
+        // The last step's curve failed a check of buildReachable (a stretched neighbour of the ball segment makes
+        // the C² spline swing further past s1 or s2) or was not better: from the best curve, v alone lowered.
+        retimed.speed = std::min(retimed.speed, best_speed) * kRetimeTarget / best_ratio;
+        stretch = best_stretch;
+      } else {
+        if (segment_ratio_(2) > Scalar(1)) {
+          retimed.speed = std::min(retimed.speed, trajectory.contactSpeed()) * kRetimeTarget / segment_ratio_(2);
+        }
+        for (Eigen::Index i = 0; i < 5; ++i) {
+          if (i != 2 && segment_ratio_(i) > Scalar(1)) {
+            stretch(i) *= segment_ratio_(i) / kRetimeTarget;
+          }
+        }
       }
-      joint_rate_ratio_ = predictedJointRateRatio(c, trajectory);
+      const Status rebuilt = buildReachable(c, retimed, stretch, trajectory);
+      if (rebuilt != Status::Ok) {
+        last_is_best = false;
+        fall_back = true;
+        continue;
+      }
+      predictJointRates(c, trajectory);
       last_is_best = joint_rate_ratio_ < best_ratio;
+      fall_back = !last_is_best;
       if (last_is_best) {
         best_ratio = joint_rate_ratio_;
-        best_speed = capped.speed;
+        best_speed = retimed.speed;
+        best_stretch = stretch;
         best_peak = joint_rate_peak_;
+        best_segment = joint_rate_peak_segment_;
       }
     }
     if (!last_is_best) {
-      capped.speed = best_speed;
-      const Status status = buildReachable(c, capped, trajectory);
+      retimed.speed = best_speed;
+      const Status status = buildReachable(c, retimed, best_stretch, trajectory);
       if (status != Status::Ok) {
         return status;
       }
     }
     joint_rate_ratio_ = best_ratio;
     joint_rate_peak_ = best_peak;
+    joint_rate_peak_segment_ = best_segment;
     speed_capped_ = best_speed < request.speed;
     return Status::Ok;
   }
 
-  /// The largest |θ̇_i| / (joint_rate_scale · v_max,i) of the kick phase of the built curve: the COM IK at every
-  /// motion cycle as the kick phase runs it (COM on the target ZMP, the torso leaned, warm-started from the
-  /// previous cycle), rates as the backward differences of successive postures, i.e. of the commands.
-  Scalar predictedJointRateRatio(const Context& c, const KickFootTrajectory<Scalar>& trajectory) noexcept {
+  /// The predicted joint rates of the kick phase of the built curve: the COM IK at every motion cycle as the kick
+  /// phase runs it (COM on the target ZMP, the torso leaned, warm-started from the previous cycle), rates as the
+  /// backward differences of successive postures, i.e. of the commands. Sets joint_rate_ratio_ (the largest
+  /// |θ̇_i| / (joint_rate_scale · v_max,i)), its coordinate and segment, segment_ratio_ (the largest per
+  /// segment, a difference counted in the segment of its interval's middle).
+  void predictJointRates(const Context& c, const KickFootTrajectory<Scalar>& trajectory) noexcept {
     nao::ComIkDemand<Scalar> demand;
     demand.com << c.profile.target_zmp, c.stance_com.z();
     demand.sole_R_torso = c.profile.leanedTorso(Scalar(1));
     rate_q_ = predicted_;
-    Scalar peak = Scalar(0);
+    segment_ratio_.setZero();
+    joint_rate_ratio_ = Scalar(0);
     joint_rate_peak_ = 0;
+    joint_rate_peak_segment_ = 0;
+    const auto& knots = trajectory.knots();
     const auto cycles = static_cast<Eigen::Index>(std::ceil(static_cast<double>(trajectory.duration() / c.dt)));
     for (Eigen::Index k = 0; k <= cycles; ++k) {
       const Scalar t = std::min(trajectory.duration(), static_cast<Scalar>(k) * c.dt);
@@ -321,17 +367,27 @@ class KickReachSearch {
       setKickFootDemand(c.config, c.profile, position, demand);
       rate_previous_ = rate_q_;
       solvePosture(c.ik, c.model, c.workspace, demand, rate_q_);
+      const Scalar middle = t - c.dt / Scalar(2);
+      int segment = 0;
+      while (segment < 4 && middle >= knots(segment + 1)) {
+        ++segment;
+      }
       for (Eigen::Index i = 0; i < rate_q_.size(); ++i) {
         const Scalar ratio =
             std::abs(rate_q_(i) - rate_previous_(i)) / (c.dt * c.config.joint_rate_scale * c.velocity_limit(i));
-        if (ratio > peak) {
-          peak = ratio;
+        segment_ratio_(segment) = std::max(segment_ratio_(segment), ratio);
+        if (ratio > joint_rate_ratio_) {
+          joint_rate_ratio_ = ratio;
           joint_rate_peak_ = i;
+          joint_rate_peak_segment_ = segment;
         }
       }
     }
-    return peak;
   }
+
+  /// A segment is re-timed to this fraction of the allowed rate: the rates do not fall exactly in proportion (the
+  /// C² spline's neighbouring segments change too), and a little room spares rebuilds.
+  static constexpr Scalar kRetimeTarget = Scalar(0.97);
 
   VectorX predicted_;
   VectorX reach_q_;
@@ -341,7 +397,10 @@ class KickReachSearch {
   Scalar failure_time_ = Scalar(0);
   FootClearance<Scalar> foot_clearance_;
   Scalar joint_rate_ratio_ = Scalar(0);
+  Scalar unretimed_ratio_ = Scalar(0);
+  Eigen::Matrix<Scalar, 5, 1> segment_ratio_ = Eigen::Matrix<Scalar, 5, 1>::Zero();
   Eigen::Index joint_rate_peak_ = 0;
+  int joint_rate_peak_segment_ = 0;
   bool speed_capped_ = false;
   Scalar max_sole_roll_ = Scalar(0);
   Scalar rolled_floor_clearance_ = std::numeric_limits<Scalar>::infinity();

@@ -34,12 +34,22 @@ struct KickRunSummary {
   double demanded_contact_speed = 0;  ///< trajectory().contactSpeed(): the speed the curve passes the ball at [m/s]
   double timing_speed = 0;        ///< trajectory().speed(): the timing speed v′ the curve was built with [m/s]
   double trajectory_contact_speed = 0;  ///< the trajectory's own speed at the contact line [m/s]
+  /// The demanded kick foot's speed over the same cycle as ball_contact_speed (the chord of the demands the plant's
+  /// foot followed then, over one Δt): what the plant's backward difference is to be compared with, since the curve's
+  /// speed changes within a cycle where it turns after the ball [m/s].
+  double sampled_demand_contact_speed = 0;
   double ball_speed = 0;          ///< ball speed after the impact by the engine's ball model [m/s]
   bool contact = false;           ///< the foot reached the ball's contact position
   double max_sole_roll = 0;       ///< largest |roll| of the kick sole demanded while kicking (KickSoleRoll) [rad]
   double max_sole_roll_near_ball = 0;  ///< the same within λ1/2 of the ball reference b (the foot flat there) [rad]
   double settle_time = -1;        ///< after the kick phase: time until |true ZMP error| stays below 5 mm [s]
   long sensor_rejections = 0;
+  double kick_duration = 0;       ///< the Kick phase's duration, engine.kickDuration() (≥ the request's T) [s]
+  /// The largest |command − previous command| / (Δt · v_max) of the run over every joint and cycle (the first
+  /// cycle's from the stance), before any abort; its coordinate and time since start() [s].
+  double max_command_rate_ratio = 0;
+  Eigen::Index max_command_rate_coordinate = 0;
+  double max_command_rate_time = 0;
   long rate_limited_cycles = 0;       ///< cycles in which the engine's rate limiter held a command back
   int max_rate_limited_joints = 0;    ///< most joints held back in one cycle
   /// The engine's joint-motion estimate against the plant's true motion of the same instant (every cycle before
@@ -77,19 +87,33 @@ KickRunSummary<Scalar> runKick(KickEngine<Scalar>& engine, unsigned seed, KickRu
   const int delay = engine.commandDelay();
   std::vector<Vector3> demanded_feet(static_cast<std::size_t>(delay), engine.stance().template head<3>() * Scalar(0));
   std::vector<KickPhase> demanded_phases(static_cast<std::size_t>(delay), KickPhase::ShiftZmp);
+  Vector3 previous_lagged_demand = Vector3::Zero();
   const auto& trajectory = engine.trajectory();
   const Vector2 ball_reference = trajectory.ballReference();
   const Vector2 direction = trajectory.direction();
   summary.demanded_contact_speed = static_cast<double>(trajectory.contactSpeed());
   summary.timing_speed = static_cast<double>(trajectory.speed());
-  // The curve's own speed where it crosses the contact line (1 ms steps): a cubic B-spline through the reference
-  // points passes the ball a little faster or slower than the timing speed v it was built with.
-  for (double t = 0; t <= static_cast<double>(trajectory.duration()); t += 0.001) {
+  // The curve's own speed where it crosses the contact line (the first 1 ms step past it, then bisection to 1 µs):
+  // a cubic B-spline through the reference points passes the ball a little faster or slower than the timing speed
+  // v it was built with, and where it turns right after the ball (λ2 = 0) its speed changes fast.
+  {
     Vector3 position, velocity, acceleration;
-    trajectory.evaluate(static_cast<Scalar>(t), position, velocity, acceleration);
-    if ((position.template head<2>() - ball_reference).dot(direction) >= Scalar(0)) {
-      summary.trajectory_contact_speed = static_cast<double>(velocity.norm());
-      break;
+    auto past = [&](double time) {
+      trajectory.evaluate(static_cast<Scalar>(time), position, velocity, acceleration);
+      return (position.template head<2>() - ball_reference).dot(direction) >= Scalar(0);
+    };
+    for (double t = 0; t <= static_cast<double>(trajectory.duration()); t += 0.001) {
+      if (past(t)) {
+        double before = std::max(0.0, t - 0.001);
+        double after = t;
+        while (after - before > 1e-6) {
+          const double middle = 0.5 * (before + after);
+          (past(middle) ? after : before) = middle;
+        }
+        static_cast<void>(past(after));
+        summary.trajectory_contact_speed = static_cast<double>(velocity.norm());
+        break;
+      }
     }
   }
   if (log != nullptr) {
@@ -105,6 +129,8 @@ KickRunSummary<Scalar> runKick(KickEngine<Scalar>& engine, unsigned seed, KickRu
   double last_large_error_time = 0;
   const double kick_end = static_cast<double>(engine.shiftDuration() + engine.kickDuration());
   long abort_cycles = 0;
+  summary.kick_duration = static_cast<double>(engine.kickDuration());
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> previous_command = engine.stance();
   double angle_squared_sum = 0;
   double rate_squared_sum = 0;
   double estimate_samples = 0;
@@ -124,6 +150,18 @@ KickRunSummary<Scalar> runKick(KickEngine<Scalar>& engine, unsigned seed, KickRu
     }
     plant.step(commands);
     const KickTelemetry<Scalar>& tm = engine.telemetry();
+    if (engine.phase() != KickPhase::Abort) {
+      for (Eigen::Index i = 0; i < commands.angles.size(); ++i) {
+        const double ratio = std::abs(static_cast<double>(commands.angles(i) - previous_command(i))) /
+                             (dt * static_cast<double>(engine.velocityLimits()(i)));
+        if (ratio > summary.max_command_rate_ratio) {
+          summary.max_command_rate_ratio = ratio;
+          summary.max_command_rate_coordinate = i;
+          summary.max_command_rate_time = static_cast<double>(tm.time);
+        }
+      }
+    }
+    previous_command = commands.angles;
     if (tm.rate_limited_joints > 0) ++summary.rate_limited_cycles;
     summary.max_rate_limited_joints = std::max(summary.max_rate_limited_joints, tm.rate_limited_joints);
     ++summary.cycles;
@@ -164,8 +202,11 @@ KickRunSummary<Scalar> runKick(KickEngine<Scalar>& engine, unsigned seed, KickRu
         if (!summary.contact && (foot - ball_reference).dot(direction) >= Scalar(0)) {
           summary.contact = true;
           summary.ball_contact_speed = static_cast<double>(plant.kickFootVelocity().norm());
+          summary.sampled_demand_contact_speed =
+              static_cast<double>((lagged_demand - previous_lagged_demand).norm()) / dt;
         }
       }
+      previous_lagged_demand = lagged_demand;
       demanded_feet[slot] = tm.demanded_kick_foot;
       demanded_phases[slot] = tm.phase;
     }
