@@ -147,6 +147,19 @@ EIGEN_ALWAYS_INLINE PairVector3<Scalar> vcross(const Eigen::Matrix<Scalar, 3, 1>
   return {r1 * b.z - r2 * b.y, r2 * b.x - r0 * b.z, r0 * b.y - r1 * b.x};
 }
 
+/// J (both vectors) for one symmetric J (SymmetricMatrix3::operator* lane by lane).
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE PairVector3<Scalar> times(const SymmetricMatrix3<Scalar>& j, const PairVector3<Scalar>& v) {
+  using Pair = LanePair<Scalar>;
+  const Pair xx = Pair::both(j.xx);
+  const Pair yy = Pair::both(j.yy);
+  const Pair zz = Pair::both(j.zz);
+  const Pair xy = Pair::both(j.xy);
+  const Pair xz = Pair::both(j.xz);
+  const Pair yz = Pair::both(j.yz);
+  return {xx * v.x + xy * v.y + xz * v.z, xy * v.x + yy * v.y + yz * v.z, xz * v.x + yz * v.y + zz * v.z};
+}
+
 template <typename Scalar>
 EIGEN_ALWAYS_INLINE void addTo(PairVector3<Scalar>& target, const PairVector3<Scalar>& x) {
   target.x = target.x + x.x;

@@ -132,7 +132,6 @@ EIGEN_ALWAYS_INLINE void derivativeOutward(const DynamicsFrame<Scalar>& frame, c
   angular.store(state.angular_motion);
   linear.store(state.linear_motion);
   const Vector3 omega = angular.low();
-  const Vector3 omega_dot = angular.high();
   const Vector3 v = linear.low();
 
   const Scalar m = frame.mass;
@@ -142,12 +141,13 @@ EIGEN_ALWAYS_INLINE void derivativeOutward(const DynamicsFrame<Scalar>& frame, c
   const PairVector h_cross_angular = vcross(h, angular);
   const PairVector h_cross_linear = vcross(h, linear);
   const Vector3 omega_h = vscale(Scalar(-1), h_cross_angular.low());
-  const Vector3 spin = j * omega;
+  const PairVector inertia_times_angular = times(j, angular);  // (J ω, J ω̇)
+  const Vector3 spin = inertia_times_angular.low();
   // (p, f) = m (v, a) + (ω × h, ω̇ × h) + (0, ω × (ω × h)); (L, n) = (J ω, J ω̇ + ω × J ω) + h × (v, a).
   const PairVector momentum_and_force =
       PairVector::lanes(Vector3::Constant(negative_zero), vcross(omega, omega_h)) + (m * linear - h_cross_angular);
   const PairVector angular_momentum_and_moment =
-      PairVector::lanes(spin, vadd(j * omega_dot, vcross(omega, spin))) + h_cross_linear;
+      PairVector::lanes(spin, vadd(inertia_times_angular.high(), vcross(omega, spin))) + h_cross_linear;
   // [ω×, J] entry by entry (its diagonal is 2(ω×J)_aa), then the terms in v.
   const Scalar t1 = omega(1) * j.xz;
   const Scalar t2 = omega(2) * j.xy;
@@ -221,15 +221,42 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> crossWithPlanar(const Eigen::Mat
   return Eigen::Matrix<Scalar, 3, 1>(-d(2) * y, d(2) * x, d(0) * y - d(1) * x);
 }
 
+/// Where frameColumns puts the θ̇ and θ columns: the members of a FrameColumns, or the ZMP-only pass's lane pairs
+/// (row 0 ∂/∂θ, row 1 ∂/∂θ̇; columns n, f) directly, without a FrameColumns in memory between.
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE void setRateAndAngleColumns(FrameColumns<Scalar>& columns, const Eigen::Matrix<Scalar, 3, 1>& dqd_n,
+                                                const Eigen::Matrix<Scalar, 3, 1>& dqd_f,
+                                                const Eigen::Matrix<Scalar, 3, 1>& dq_n,
+                                                const Eigen::Matrix<Scalar, 3, 1>& dq_f) {
+  columns.dqd_n = dqd_n;
+  columns.dqd_f = dqd_f;
+  columns.dq_n = dq_n;
+  columns.dq_f = dq_f;
+}
+
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE void setRateAndAngleColumns(LanePairStorage<Scalar, 6>& pairs,
+                                                const Eigen::Matrix<Scalar, 3, 1>& dqd_n,
+                                                const Eigen::Matrix<Scalar, 3, 1>& dqd_f,
+                                                const Eigen::Matrix<Scalar, 3, 1>& dq_n,
+                                                const Eigen::Matrix<Scalar, 3, 1>& dq_f) {
+  for (int k = 0; k < 3; ++k) {
+    pairs(0, k) = dq_n(k);
+    pairs(1, k) = dqd_n(k);
+    pairs(0, k + 3) = dq_f(k);
+    pairs(1, k + 3) = dqd_f(k);
+  }
+}
+
 /// The columns of body j, its subtree sums complete (S = e_z, u = S × v_j):
 ///   ∂W/∂θ̈ = I^c S,   ∂W/∂θ̇ = İ^c S − 2 I^c u + S ×* h^c,
 ///   ∂W/∂θ = S ×* F − I^c (S × a_j − u × v_j) − u ×* h^c − İ^c u,
 /// written out for S = e_z (with ḣ^c = p^c, the subtree's linear momentum), in the dynamics frame. Without
 /// kAccelerationColumn the (D1) column is left as it is (the ZMP-only pass reads it from the subtree sums).
 // kickdyn ZMP-derivative note, eqs. (D1)–(D3)
-template <bool kAccelerationColumn = true, typename Scalar>
+template <bool kAccelerationColumn = true, typename Scalar, typename Columns>
 EIGEN_ALWAYS_INLINE void frameColumns(const DynamicsFrame<Scalar>& frame, const BodyFrameState<Scalar>& state,
-                                      FrameColumns<Scalar>& columns) {
+                                      Columns& columns) {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   const Vector3 w = pairLane<0>(state.angular_motion);
   const Vector3 v = pairLane<0>(state.linear_motion);
@@ -257,8 +284,6 @@ EIGEN_ALWAYS_INLINE void frameColumns(const DynamicsFrame<Scalar>& frame, const 
   // Expressions into locals first: GCC -O2 leaves Eigen's assignment of an expression to a member as a call here.
   const Vector3 dqd_n = vsub(Vector3(rate.xz - l(1), rate.yz + l(0), rate.zz), vscale(two, iu_n));
   const Vector3 dqd_f = vscale(two, vsub(Vector3(-p(1), p(0), Scalar(0)), iu_f));
-  columns.dqd_n = dqd_n;
-  columns.dqd_f = dqd_f;
   // (D3): the base change b = S × a_j − u × v_j (spatial acceleration a_j = (ω̇; a − ω × v)), then
   // u ×* h^c + İ^c u = (u_ω × L + dJ u_ω; 2 u_ω × p).
   const Vector3 b_w(-w_dot(1) - w(0) * w(2), w_dot(0) - w(1) * w(2), w(0) * w(0) + w(1) * w(1));
@@ -270,8 +295,7 @@ EIGEN_ALWAYS_INLINE void frameColumns(const DynamicsFrame<Scalar>& frame, const 
   const Vector3 bias_f(two * w(0) * p(2), two * w(1) * p(2), -two * (w(1) * p(1) + w(0) * p(0)));
   const Vector3 dq_n = vsub(vsub(Vector3(-n(1), n(0), Scalar(0)), ib_n), bias_n);
   const Vector3 dq_f = vsub(vsub(Vector3(-f(1), f(0), Scalar(0)), ib_f), bias_f);
-  columns.dq_n = dq_n;
-  columns.dq_f = dq_f;
+  setRateAndAngleColumns(columns, dqd_n, dqd_f, dq_n, dq_f);
 }
 
 /// The subtree sums of body j moved into the parent's frame and added to its own: forces and momenta turn and gain
@@ -436,15 +460,7 @@ KICKDYN_FLATTEN Status zmpDerivativePass(const Model<Scalar>& model, Workspace<S
     const DynamicsFrame<Scalar>& frame = model.dynamicsFrame(i);
     BodyFrameState<Scalar>& state = states[static_cast<std::size_t>(i)];
     BodyFrameState<Scalar>& parent = states[static_cast<std::size_t>(frame.parent)];
-    FrameColumns<Scalar> columns;
-    frameColumns<false>(frame, state, columns);
-    LanePairStorage<Scalar, 6>& stored = state.angle_and_rate_columns;
-    for (int k = 0; k < 3; ++k) {
-      stored(0, k) = columns.dq_n(k);
-      stored(1, k) = columns.dqd_n(k);
-      stored(0, k + 3) = columns.dq_f(k);
-      stored(1, k + 3) = columns.dqd_f(k);
-    }
+    frameColumns<false>(frame, state, state.angle_and_rate_columns);
     addSumsToParent(frame, state, parent);
   }
   wrench.moment = pairLane<1>(states[0].subtree_angular_momentum_and_moment);
