@@ -9,7 +9,11 @@
 // when gnuplot is installed also DIR/zmp_tracking.png (x and y, chosen balancer), DIR/fig4_zmp_tracking_y.png (the
 // paper's Fig. 4: LQR left, preview right with the cart-table model's ZMP dashed) and DIR/kick_foot_path.png. Ends with one JSON line on stdout: status, balancer, cycles, duration_s, max_zmp_error_m,
 // min_support_margin_m, ball_contact_speed, aborted. Exit 0 when the kick ran (even if the engine aborted it: the
-// JSON says so), 2 for a refused option or request. SI units, support-foot sole frame.
+// JSON says so), 2 for a refused option or request. SI units, support-foot sole frame. On stderr, one line on the
+// timing start() chose: the Kick phase as kicked (start() may stretch the request's T to keep the joints within their
+// speeds), the curve's speed at the ball (lowered below --speed only where the joints at the ball need it) and the
+// run's largest commanded joint rate as a fraction of the joints' velocity limits.
+
 #include "kickdyn/engine/kick_engine.hpp"
 #include "kickdyn/engine/kick_run.hpp"
 #include "cli_util.hpp"
@@ -133,6 +137,11 @@ int main(int argc, char** argv) {
       return refuse(std::string(kickdyn::statusName(started)), message);
     }
     summary = kickdyn::runKick(engine, 42U, &log);
+    std::cerr << "nao_kick: kick phase " << summary.kick_duration << " s (T " << request.duration
+              << " s requested), contact speed " << summary.demanded_contact_speed << " m/s"
+              << (engine.speedCappedByJointRates() ? " (lowered for the joint rates)" : "")
+              << ", peak joint rate " << summary.max_command_rate_ratio << " v_max ("
+              << engine.model().coordinateName(summary.max_command_rate_coordinate) << ")\n";
     kickdyn::KickEngineConfig<double> other_config = config;
     other_config.balancer =
         balancer == "lqr" ? kickdyn::BalancerKind::Preview : kickdyn::BalancerKind::Lqr;
