@@ -1,8 +1,8 @@
 // The whole kick-engine cycle (sensor check, joint-motion estimate, ZMP of the estimate, balancer, COM IK with the
 // kick leg, limits) for both balancers, on the built-in plant, double, nao_kick's default request (V5, right foot,
-// ball (0.15, −0.09), 0°, T = 0.9 s, v = 1 m/s, capped by start() to the joints' velocity limits). The two named
-// cases use the default (Kalman) joint-motion estimate; the ...DelayedCommand cases the delayed-command estimate,
-// for the estimator's share.
+// ball (0.15, −0.09), 0°, T = 0.9 s, v = 1 m/s requested, re-timed by start() for the joints' velocity limits).
+// The two named cases use the default (Kalman) joint-motion estimate; the ...DelayedCommand cases the
+// delayed-command estimate, for the estimator's share.
 //
 // One repetition times ONE engine update(); the engine and plant persist across repetitions (function-local state),
 // so the repetitions walk through consecutive cycles of complete kicks (shift, kick, return; restarted when done).
@@ -12,6 +12,9 @@
 // column is that wall time, "CPU" is meaningless there). Until 2026-12-14 22:00 UTC the cases paused the framework's
 // timer around the plant instead (PauseTiming()/ResumeTiming()), whose own clock reads, a process-CPU-time system
 // call among them, fell partly into the timed region; BM_KickCycleHarnessOnly measures that harness alone.
+// BM_KickStart/<direction>: one start() (trajectory, reach check, re-timing for the joint rates: each rebuild runs
+// the COM IK at every sample and every cycle of the curve), outside the cycle but at kick-request time on the robot;
+// 0 = the default 0° kick, 50 and 80 = the steep kicks at (0.215, −0.06) and (0.16, −0.06).
 // Run: bench_kick_cycle --benchmark_report_aggregates_only=true
 #include "kickdyn/engine/kick_engine.hpp"
 #include "kickdyn/engine/simulated_plant.hpp"
@@ -121,6 +124,20 @@ void BM_KickCycleHarnessOnly(benchmark::State& state) {
   runHarnessOnly(state, rig);
 }
 
+void BM_KickStart(benchmark::State& state) {
+  static kickdyn::KickEngine<double> engine(kickdyn::KickEngineConfig<double>{});
+  kickdyn::KickRequest<double> request;
+  const auto degrees = static_cast<double>(state.range(0));
+  request.ball = degrees > 60 ? Eigen::Vector2d(0.16, -0.06)
+                              : degrees > 30 ? Eigen::Vector2d(0.215, -0.06) : Eigen::Vector2d(0.15, -0.09);
+  request.direction = kickdyn::KickRequest<double>::directionFromDegrees(degrees);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(engine.start(request));
+  }
+  state.counters["kick_duration_s"] = engine.kickDuration();
+  state.counters["contact_speed"] = engine.trajectory().contactSpeed();
+}
+
 // 600 single-cycle repetitions ≈ two complete kicks of about 300 cycles each; median, p99 and max over them.
 void cycleSamples(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMicrosecond)
@@ -137,5 +154,6 @@ BENCHMARK(BM_KickCycleLqr)->UseManualTime()->Apply(cycleSamples);
 BENCHMARK(BM_KickCyclePreviewDelayedCommand)->UseManualTime()->Apply(cycleSamples);
 BENCHMARK(BM_KickCycleLqrDelayedCommand)->UseManualTime()->Apply(cycleSamples);
 BENCHMARK(BM_KickCycleHarnessOnly)->Apply(cycleSamples);
+BENCHMARK(BM_KickStart)->Arg(0)->Arg(50)->Arg(80)->Unit(benchmark::kMillisecond)->Repetitions(5)->ComputeStatistics("max", maxOf);
 
 BENCHMARK_MAIN();
