@@ -46,6 +46,15 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/kickdynConfig.cmake ${CMAKE_CURRENT_BI
 if(KICKDYN_BUILD_TESTS OR KICKDYN_BUILD_EXAMPLES OR KICKDYN_BUILD_BENCHMARKS)
   include(cmake/KickdynWarnings.cmake)
 endif()
+# kickdyn::precompiled_control: the preview gains' DARE for double (src/precompiled_control.cpp), about a minute of
+# g++ -O2 in every program that builds a PreviewController; linking it gives KICKDYN_EXTERN_CONTROL_DOUBLE.
+add_library(kickdyn_precompiled_control STATIC EXCLUDE_FROM_ALL src/precompiled_control.cpp)
+add_library(kickdyn::precompiled_control ALIAS kickdyn_precompiled_control)
+target_link_libraries(kickdyn_precompiled_control PUBLIC kickdyn)
+target_compile_definitions(kickdyn_precompiled_control PUBLIC KICKDYN_EXTERN_CONTROL_DOUBLE)
+if(TARGET kickdyn_warnings)
+  target_link_libraries(kickdyn_precompiled_control PRIVATE kickdyn_warnings)
+endif()
 # kickdyn::precompiled_engine — the kick engine for double compiled once (src/precompiled_engine.cpp), for programs
 # that would each spend about 3 minutes of g++ -O2 on it; linking the target gives them KICKDYN_EXTERN_ENGINE_DOUBLE
 # (kick_engine.hpp). Built only for a program that links it: here nao_kick, nao_kick_sim, bench_kick_cycle and
@@ -53,7 +62,7 @@ endif()
 # tests/support/no_allocation.hpp). docs/integration.md ("Compile time") shows the same for a motion framework.
 add_library(kickdyn_precompiled_engine STATIC EXCLUDE_FROM_ALL src/precompiled_engine.cpp)
 add_library(kickdyn::precompiled_engine ALIAS kickdyn_precompiled_engine)
-target_link_libraries(kickdyn_precompiled_engine PUBLIC kickdyn)
+target_link_libraries(kickdyn_precompiled_engine PUBLIC kickdyn kickdyn_precompiled_control)
 target_compile_definitions(kickdyn_precompiled_engine PUBLIC KICKDYN_EXTERN_ENGINE_DOUBLE)
 if(TARGET kickdyn_warnings)
   target_link_libraries(kickdyn_precompiled_engine PRIVATE kickdyn_warnings)

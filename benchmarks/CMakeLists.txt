@@ -21,7 +21,7 @@ else()
   message(STATUS "kickdyn: orocos_kdl not found, bench_dynamics runs without its KDL comparison cases")
 endif()
 # --- bench_control (balance control) ---
-kickdyn_add_benchmark(bench_control bench_control.cpp)
+kickdyn_add_benchmark(bench_control bench_control.cpp LIBS kickdyn_precompiled_control)
 # --- bench_kinematics (engine issue) ---
 kickdyn_add_benchmark(bench_kinematics bench_kinematics.cpp)
 # --- bench_kick_cycle (engine issue) ---

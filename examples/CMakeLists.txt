@@ -52,7 +52,7 @@ kickdyn_add_cli_test(cli_zmp_eval_no_model "exit=2"
 kickdyn_add_cli_test(cli_zmp_eval_bad_urdf "zmp_eval: .*exit=2"
   sh -c "$<TARGET_FILE:zmp_eval> --urdf no_such.urdf --root l_sole --states ${KICKDYN_ZMP_EVAL_DATA}/zmp_eval_nao_states.csv 2>&1 || echo exit=$?")
 # --- preview_control (balance control) ---
-kickdyn_add_example(preview_control preview_control.cpp)
+kickdyn_add_example(preview_control preview_control.cpp LIBS kickdyn_precompiled_control)
 kickdyn_add_cli_test(cli_preview_control_run
   "^t,ref_x,ref_y,zmp_x,zmp_y,com_x,com_y,com_vx,com_vy,com_ax,com_ay,jerk_x,jerk_y\n0,0,0,0,0,0,0,0,0,0,0,[-0-9.e]+,[-0-9.e]+\n0.01,"
   preview_control --dt 0.01 --zc 0.2 --preview 0.5)

@@ -1,10 +1,12 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-# One Catch2 main for every test executable, compiled once.
+# One Catch2 main for every test executable, compiled once. Without optimisation: it is Catch2's runner only (no test
+# code), and -O1/-O2 cost it 25-40 CPU s per build for nothing the tests need (the sanitizers stay on).
 add_library(kickdyn_test_main OBJECT support/catch_main.cpp)
 target_link_libraries(kickdyn_test_main PUBLIC Catch2::Catch2)
 target_compile_features(kickdyn_test_main PUBLIC cxx_std_17)
+target_compile_options(kickdyn_test_main PRIVATE -O0)
 
 # Counting global operator new/delete, linked into every test executable (see support/allocation_counter.hpp).
 add_library(kickdyn_test_support OBJECT support/allocation_counter.cpp)
@@ -47,8 +49,17 @@ if(KICKDYN_HAS_URDF)
   kickdyn_add_test(test_urdf test_urdf.cpp LIBS kickdyn::urdf)
 endif()
 # --- control (balance control) ---
+# The preview gains' DARE (float, double), its eigen-solver checks and the control tests' reference solutions compiled
+# once, in one unity file (support/control_instance.cpp first: support/no_allocation.hpp before Eigen), for
+# test_control and the engine's files: they take them through KICKDYN_EXTERN_CONTROL_DOUBLE/_FLOAT (extern template,
+# control/dare.hpp, control/preview_controller.hpp), about a minute of g++ -O2 less in each.
+add_library(kickdyn_test_control STATIC EXCLUDE_FROM_ALL support/control_instance.cpp support/lqr_reference.cpp)
+target_link_libraries(kickdyn_test_control PUBLIC kickdyn::kickdyn PRIVATE kickdyn_warnings Catch2::Catch2)
+target_include_directories(kickdyn_test_control PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(kickdyn_test_control INTERFACE KICKDYN_EXTERN_CONTROL_DOUBLE KICKDYN_EXTERN_CONTROL_FLOAT)
+set_target_properties(kickdyn_test_control PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE BATCH UNITY_BUILD_BATCH_SIZE 0)
 kickdyn_add_test(test_control test_control_allocation.cpp test_dare.cpp test_finite_horizon_lqr.cpp
-  test_preview_controller.cpp test_zmp_lqr_balancer.cpp test_zmp_lqr_balancer_nao.cpp)
+  test_preview_controller.cpp test_zmp_lqr_balancer.cpp test_zmp_lqr_balancer_nao.cpp LIBS kickdyn_test_control)
 # --- estimation (engine issue) ---
 kickdyn_add_test(test_estimation test_estimation_allocation.cpp test_kalman_filter.cpp
   test_joint_motion_estimator.cpp test_support_leg_joint_motion_estimator.cpp)
@@ -58,7 +69,7 @@ kickdyn_add_test(test_estimation test_estimation_allocation.cpp test_kalman_filt
 # test_engine takes them through KICKDYN_EXTERN_ENGINE_DOUBLE/_FLOAT (extern template, kick_engine.hpp).
 add_library(kickdyn_test_engine STATIC EXCLUDE_FROM_ALL support/engine_instance_double.cpp
   support/engine_instance_float.cpp)
-target_link_libraries(kickdyn_test_engine PUBLIC kickdyn::kickdyn PRIVATE kickdyn_warnings)
+target_link_libraries(kickdyn_test_engine PUBLIC kickdyn::kickdyn kickdyn_test_control PRIVATE kickdyn_warnings)
 target_include_directories(kickdyn_test_engine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(kickdyn_test_engine INTERFACE KICKDYN_EXTERN_ENGINE_DOUBLE KICKDYN_EXTERN_ENGINE_FLOAT)
 kickdyn_add_test(test_engine test_engine_allocation.cpp test_kinematics_allocation.cpp test_nao_leg_ik.cpp

@@ -210,3 +210,13 @@ Status solveDare(const Eigen::MatrixBase<DerivedA>& A, const Eigen::MatrixBase<D
 }
 
 }  // namespace kickdyn
+
+// The eigen-solvers of the checks (double whatever the Scalar) compiled once where a program says so: a program that
+// links an instance library (kickdyn::precompiled_control, tests' kickdyn_test_control) gets
+// KICKDYN_EXTERN_CONTROL_DOUBLE or _FLOAT and compiles neither again (about a minute of g++ -O2 per program).
+#if defined(KICKDYN_EXTERN_CONTROL_DOUBLE) || defined(KICKDYN_EXTERN_CONTROL_FLOAT)
+namespace kickdyn::dare_detail {
+extern template bool unstableModesReachable<Eigen::MatrixXd>(const Eigen::MatrixXd&, const Eigen::MatrixXd&);
+extern template double spectralRadius<Eigen::MatrixXd>(const Eigen::MatrixXd&);
+}  // namespace kickdyn::dare_detail
+#endif

@@ -249,3 +249,17 @@ class PreviewController {
 };
 
 }  // namespace kickdyn
+
+// The gains' DARE compiled once where a program says so (as dare.hpp's checks; kick_engine.hpp does the same for the
+// engine): with KICKDYN_EXTERN_CONTROL_DOUBLE or _FLOAT a program takes computePreviewGains() from the instance
+// library it links (src/precompiled_control.cpp, tests/support/control_instance.cpp).
+#ifdef KICKDYN_EXTERN_CONTROL_DOUBLE
+namespace kickdyn {
+extern template Status computePreviewGains<double>(const PreviewParameters<double>&, PreviewGains<double>&);
+}  // namespace kickdyn
+#endif
+#ifdef KICKDYN_EXTERN_CONTROL_FLOAT
+namespace kickdyn {
+extern template Status computePreviewGains<float>(const PreviewParameters<float>&, PreviewGains<float>&);
+}  // namespace kickdyn
+#endif
