@@ -340,7 +340,11 @@ TEST_CASE("sim kick: a 25° LQR kick stands with the ZMP-error weight 100, not w
   // docs/simulation.md (2026-12-15, LQR): the LQR's reaction to the swing's ZMP excursion moves the COP onto the
   // support toe (0.4 mm outside at 1.45 s, estimated ZMP 77 mm) where the unbalanced preview-like motion keeps
   // 12 mm inside; a weaker error weight lets the kick stand. Not the command delay: 0-4 cycles give the same.
+  // At the paper's timing (no re-timing for the motors' speeds, the engine's defaults before c3b315a): re-timed,
+  // this kick stands at either weight (COP 5.3 mm inside at 1e4).
   kickdyn::sim::KickSimulationConfig config;
+  config.engine.joint_rate_scale = 100.0;
+  config.engine.command_rate_scale = 100.0;
   config.engine.balancer = kickdyn::BalancerKind::Lqr;
   config.request.kick_foot = config.engine.kick_foot = kickdyn::KickFoot::Right;
   config.request.ball = Eigen::Vector2d(0.15, -0.08);
