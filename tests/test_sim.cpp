@@ -297,7 +297,8 @@ TEST_CASE("sim kick: a slower straight preview kick stands; the kick sole lands 
   // arriving demand is still a few mm up (the robot leans ~2.5° forward). That is the touchdown, not a fall;
   // judged the other way (early_touchdown = false), the same run's only fault is that contact.
   // Servos limited to the URDF5 efforts without back-EMF (nao_motors = false): with the NAO's DC motors the kick
-  // leg cannot reach the 8-9.5 rad/s the engine commands (no-load speed 6.4 rad/s) and this kick falls too.
+  // leg could not reach the 8-9.5 rad/s the engine commanded before c3b315a (no-load speed 6.4 rad/s); the re-timed
+  // engine's kick stands with them too (docs/simulation.md, 04:55 UTC).
   kickdyn::sim::KickSimulationConfig config;
   config.nao_motors = false;
   config.engine.balancer = kickdyn::BalancerKind::Preview;
