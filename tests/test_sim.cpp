@@ -298,9 +298,13 @@ TEST_CASE("sim kick: a slower straight preview kick stands; the kick sole lands 
   // judged the other way (early_touchdown = false), the same run's only fault is that contact.
   // Servos limited to the URDF5 efforts without back-EMF (nao_motors = false): with the NAO's DC motors the kick
   // leg could not reach the 8-9.5 rad/s the engine commanded before c3b315a (no-load speed 6.4 rad/s); the re-timed
-  // engine's kick stands with them too (docs/simulation.md, 04:55 UTC).
+  // engine's kick stands with them too (docs/simulation.md, 04:55 UTC). Pinned to the paper's timing (no re-timing
+  // for the motors' speeds, as before c3b315a): re-timed, the kick sole lands with its demand 4.98 mm up, at the
+  // touch height, so the early landing this case is about no longer happens.
   kickdyn::sim::KickSimulationConfig config;
   config.nao_motors = false;
+  config.engine.joint_rate_scale = 100.0;
+  config.engine.command_rate_scale = 100.0;
   config.engine.balancer = kickdyn::BalancerKind::Preview;
   config.request.kick_foot = config.engine.kick_foot = kickdyn::KickFoot::Right;
   config.request.ball = Eigen::Vector2d(0.15, -0.09);
@@ -337,7 +341,7 @@ TEST_CASE("sim kick: a slower straight preview kick stands; the kick sole lands 
   CHECK(judged_strictly.ball_distance_m == Approx(result.ball_distance_m).margin(1e-12));  // the physics is the same
 }
 
-TEST_CASE("sim kick: a 25° LQR kick stands with the ZMP-error weight 100, not with the default 1e4", "[sim]") {
+TEST_CASE("sim kick: a 25° LQR kick stands with the ZMP-error weight 100 (the engine's default), not with 1e4", "[sim]") {
   // docs/simulation.md (2026-12-15, LQR): the LQR's reaction to the swing's ZMP excursion moves the COP onto the
   // support toe (0.4 mm outside at 1.45 s, estimated ZMP 77 mm) where the unbalanced preview-like motion keeps
   // 12 mm inside; a weaker error weight lets the kick stand. Not the command delay: 0-4 cycles give the same.
@@ -351,6 +355,7 @@ TEST_CASE("sim kick: a 25° LQR kick stands with the ZMP-error weight 100, not w
   config.request.ball = Eigen::Vector2d(0.15, -0.08);
   config.request.direction = kickdyn::KickRequest<double>::directionFromDegrees(25.0);
   config.roll_time = 1.0;
+  config.engine.lqr.error_weight = 1e4;  // the balancer's generic default, the engine's until 2026-12-15
   const kickdyn::sim::KickSimulationResult strong = kickdyn::sim::simulateKick(config);
   config.engine.lqr.error_weight = 100.0;
   const kickdyn::sim::KickSimulationResult weak = kickdyn::sim::simulateKick(config);

@@ -46,6 +46,15 @@ inline JointMotionEstimatorConfig engineEstimatorParameters() {
   return parameters;
 }
 
+/// The LQR balancer's parameters in the engine: the generic ones with the ZMP error weight Q_e = 1e2 1/m² (see
+/// KickEngineConfig::lqr).
+template <typename Scalar>
+ZmpLqrBalancerParameters<Scalar> engineLqrParameters() {
+  ZmpLqrBalancerParameters<Scalar> parameters;
+  parameters.error_weight = Scalar(1e2);
+  return parameters;
+}
+
 /// The engine's phases (docs/engine.md).
 enum class KickPhase {
   Idle,       ///< before start(): the stance is held
@@ -143,7 +152,10 @@ struct KickEngineConfig {
   int preview_steps = 50;                ///< N of the preview controller (Wenk: 50 frames)
   bool preview_uses_measured_zmp = false;  ///< Sect. 3.3 variant: the estimated ZMP in the error sum
   PreviewParameters<Scalar> preview;     ///< dt, com_height and preview_steps are overwritten from the stance
-  ZmpLqrBalancerParameters<Scalar> lqr;  ///< dt is overwritten from the version
+  /// dt is overwritten from the version. The ZMP error weight is 1e2 rather than the balancer's generic 1e4: in
+  /// MuJoCo with the NAO's DC motors the stiffer loop's reaction to the swing put the COP on the support toe
+  /// (25° kicks: COP 0.4 mm outside at 1e4, 5.9 mm inside at 1e2; docs/simulation.md, "every other reason").
+  ZmpLqrBalancerParameters<Scalar> lqr = engineLqrParameters<Scalar>();
   /// start() checks the trajectory with the kick leg's IK: joints must stay this far inside their limits [rad] ...
   Scalar reach_joint_margin = Scalar(0.02);
   /// ... and the kick knee bent at least this much [rad]: a stretched knee is the leg's singularity, where joint
