@@ -77,7 +77,7 @@ class KickEngine {
   /// of KickFootTrajectory::build(), DurationTooShort/InvalidInput for a T beyond max_kick_duration or a foot that
   /// does not fit, BallOverlapsFoot for a ball on a foot (ballClearance()); then nothing changes. A steep inward kick
   /// (steepDirection()) is built with config().steep: its λ1, λ2, support-leg margin, target ZMP x and forward lean,
-  /// and v capped at steep.max_speed (trajectory().requestedSpeed() is then the capped speed); one pointing at least
+  /// and v capped at steep.max_speed (trajectory().requestedSpeed() is at most that speed); one pointing at least
   /// sole_roll.min_inward_angle inwards (80°) also lets the kick sole roll where the ankle roll binds (KickSoleRoll,
   /// profile().sole_roll). Planning: KickReachSearch (kick_reach_search.hpp), which also re-times the curve for the
   /// joints' velocity limits (joint_rate_scale): the request's duration T is then a lower bound, kickDuration() =
@@ -104,8 +104,9 @@ class KickEngine {
   Scalar reachFailureTime() const noexcept { return search_.failureTime(); }
   /// The started kick's largest predicted joint rate as a fraction of joint_rate_scale · v_max (≤ 1 when the
   /// re-timing succeeded), the coordinate where it occurs, the trajectory segment (0 … 4: Δ0 … Δ4, 2 = the ball
-  /// segment), and whether start() lowered the contact speed for it (trajectory().contactSpeed() is then the capped
-  /// speed, trajectory().requestedSpeed() the request's). unretimedJointRateRatio(): the same ratio of the curve
+  /// segment), and whether start() lowered the contact speed for it (trajectory().requestedSpeed() is then the lowered
+  /// speed the curve was rebuilt for, trajectory().contactSpeed() the speed kicked, at most that; the request's v is
+  /// not kept). unretimedJointRateRatio(): the same ratio of the curve
   /// with the paper's timing for the request's T and v, before start() re-timed it.
   Scalar jointRateRatio() const noexcept { return search_.jointRateRatio(); }
   const std::string& jointRatePeakCoordinate() const noexcept { return model_.coordinateName(search_.jointRatePeak()); }
