@@ -47,11 +47,13 @@ if(KICKDYN_BUILD_TESTS OR KICKDYN_BUILD_EXAMPLES OR KICKDYN_BUILD_BENCHMARKS)
   include(cmake/KickdynWarnings.cmake)
 endif()
 # kickdyn::precompiled_control: the preview gains' DARE for double (src/precompiled_control.cpp), about a minute of
-# g++ -O2 in every program that builds a PreviewController; linking it gives KICKDYN_EXTERN_CONTROL_DOUBLE.
-add_library(kickdyn_precompiled_control STATIC EXCLUDE_FROM_ALL src/precompiled_control.cpp)
+# g++ -O2 in every program that builds a PreviewController, and the core's per-scalar members for double
+# (src/precompiled_core.cpp: Model's constructor, the ZMP derivatives, the LQR balancer, the estimators); linking it
+# gives KICKDYN_EXTERN_CONTROL_DOUBLE and KICKDYN_EXTERN_CORE_DOUBLE.
+add_library(kickdyn_precompiled_control STATIC EXCLUDE_FROM_ALL src/precompiled_control.cpp src/precompiled_core.cpp)
 add_library(kickdyn::precompiled_control ALIAS kickdyn_precompiled_control)
 target_link_libraries(kickdyn_precompiled_control PUBLIC kickdyn)
-target_compile_definitions(kickdyn_precompiled_control PUBLIC KICKDYN_EXTERN_CONTROL_DOUBLE)
+target_compile_definitions(kickdyn_precompiled_control PUBLIC KICKDYN_EXTERN_CONTROL_DOUBLE KICKDYN_EXTERN_CORE_DOUBLE)
 if(TARGET kickdyn_warnings)
   target_link_libraries(kickdyn_precompiled_control PRIVATE kickdyn_warnings)
 endif()

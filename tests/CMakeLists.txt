@@ -42,7 +42,7 @@ kickdyn_add_test(test_trajectory test_trajectory_allocation.cpp test_bezier.cpp 
   test_centripetal_timing.cpp test_kick_foot_trajectory.cpp test_nao_kick_geometry.cpp)
 # --- spatial algebra, model, dynamics (balance estimation) ---
 kickdyn_add_test(test_dynamics test_dynamics_allocation.cpp test_spatial.cpp test_model.cpp test_ground_wrench.cpp
-  test_zmp_derivatives.cpp test_nao_dynamics.cpp test_nao_model.cpp)
+  test_zmp_derivatives.cpp test_nao_dynamics.cpp test_nao_model.cpp LIBS kickdyn_test_control)
 # The joint-frame kinds and sinCosPair of the body-frame wrench pass (a file of its own: test_dynamics is shared).
 kickdyn_add_test(test_joint_frame_kinds test_joint_frame_kinds.cpp)
 if(KICKDYN_HAS_URDF)
@@ -53,16 +53,23 @@ endif()
 # once, in one unity file (support/control_instance.cpp first: support/no_allocation.hpp before Eigen), for
 # test_control and the engine's files: they take them through KICKDYN_EXTERN_CONTROL_DOUBLE/_FLOAT (extern template,
 # control/dare.hpp, control/preview_controller.hpp), about a minute of g++ -O2 less in each.
-add_library(kickdyn_test_control STATIC EXCLUDE_FROM_ALL support/control_instance.cpp support/lqr_reference.cpp)
+# The same library holds, in a file of its own (support/core_instance.cpp, outside the unity file so that the two
+# compile in parallel), the core's per-scalar members for float and double: Model's constructor, the ZMP derivatives,
+# the LQR balancer and the estimators, taken by every program that links it through KICKDYN_EXTERN_CORE_DOUBLE/_FLOAT
+# (test_dynamics and test_estimation too).
+add_library(kickdyn_test_control STATIC EXCLUDE_FROM_ALL support/control_instance.cpp support/lqr_reference.cpp
+  support/core_instance.cpp)
 target_link_libraries(kickdyn_test_control PUBLIC kickdyn::kickdyn PRIVATE kickdyn_warnings Catch2::Catch2)
 target_include_directories(kickdyn_test_control PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(kickdyn_test_control INTERFACE KICKDYN_EXTERN_CONTROL_DOUBLE KICKDYN_EXTERN_CONTROL_FLOAT)
+target_compile_definitions(kickdyn_test_control INTERFACE KICKDYN_EXTERN_CONTROL_DOUBLE KICKDYN_EXTERN_CONTROL_FLOAT
+  KICKDYN_EXTERN_CORE_DOUBLE KICKDYN_EXTERN_CORE_FLOAT)
 set_target_properties(kickdyn_test_control PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE BATCH UNITY_BUILD_BATCH_SIZE 0)
+set_source_files_properties(support/core_instance.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 kickdyn_add_test(test_control test_control_allocation.cpp test_dare.cpp test_finite_horizon_lqr.cpp
   test_preview_controller.cpp test_zmp_lqr_balancer.cpp test_zmp_lqr_balancer_nao.cpp LIBS kickdyn_test_control)
 # --- estimation (engine issue) ---
 kickdyn_add_test(test_estimation test_estimation_allocation.cpp test_kalman_filter.cpp
-  test_joint_motion_estimator.cpp test_support_leg_joint_motion_estimator.cpp)
+  test_joint_motion_estimator.cpp test_support_leg_joint_motion_estimator.cpp LIBS kickdyn_test_control)
 # --- kinematics and the engine (engine issue): the engine runs the leg and COM IK ---
 # KickEngine<float> and <double> compiled once each, in a file of their own (support/engine_instance_*.cpp, with
 # support/no_allocation.hpp first like every file of test_engine): the two build in parallel with the rest, and

@@ -54,66 +54,17 @@ class ZmpLqrBalancer {
   using InputMatrix = Eigen::Matrix<Scalar, 6, 2>;
 
   /// Throws std::invalid_argument naming the bad value.
-  explicit ZmpLqrBalancer(const ZmpLqrBalancerParameters<Scalar>& parameters) : parameters_(parameters) {
-    const std::string problem = describeInvalid(parameters);
-    if (!problem.empty()) {
-      throw std::invalid_argument("ZmpLqrBalancer: " + problem);
-    }
-    Q_.setZero();
-    Q_.diagonal() << parameters.error_weight, parameters.error_weight, parameters.velocity_weight,
-        parameters.acceleration_weight, parameters.velocity_weight, parameters.acceleration_weight;
-    R_ = Eigen::Matrix<Scalar, 2, 2>::Identity() * parameters.jerk_weight;
-    b0_ = parameters.dt * parameters.dt / Scalar(2);
-    b1_ = parameters.dt;
-    buildLinearModel(SupportLegZmpDerivatives<Scalar>{}, parameters, A_, B_);
-  }
+  explicit ZmpLqrBalancer(const ZmpLqrBalancerParameters<Scalar>& parameters);
 
   /// Empty when the parameters are usable, otherwise a message naming the first bad one.
-  static std::string describeInvalid(const ZmpLqrBalancerParameters<Scalar>& p) {
-    std::ostringstream message;
-    const auto positive = [](Scalar value) { return isFinite(value) && value > Scalar(0); };
-    if (!positive(p.dt)) {
-      message << "dt = " << p.dt << " must be finite and positive";
-    } else if (!isFinite(p.roll_coupling) || !isFinite(p.pitch_coupling)) {
-      message << "couplings (beta) must be finite";
-    } else if (!positive(p.error_weight)) {
-      message << "error_weight = " << p.error_weight << " must be finite and positive";
-    } else if (!(isFinite(p.velocity_weight) && p.velocity_weight >= Scalar(0))) {
-      message << "velocity_weight = " << p.velocity_weight << " must be finite and non-negative";
-    } else if (!(isFinite(p.acceleration_weight) && p.acceleration_weight >= Scalar(0))) {
-      message << "acceleration_weight = " << p.acceleration_weight << " must be finite and non-negative";
-    } else if (!positive(p.jerk_weight)) {
-      message << "jerk_weight = " << p.jerk_weight << " must be finite and positive";
-    } else if (p.horizon < 0) {
-      message << "horizon = " << p.horizon << " must be non-negative";
-    }
-    return message.str();
-  }
+  static std::string describeInvalid(const ZmpLqrBalancerParameters<Scalar>& p);
 
   /// The linear model x_{t+1} = A x_t + B u_t (Wenk & Röfer 2014, eqs. (11)–(14), corrected). With the paired
   /// derivatives ∂p/∂φ′ = ∂p/∂φ_hip + β·∂p/∂φ_ankle (eq. (11)), per pair a₁ = ∂p/∂θ′·ΔT, a₂ = ∂p/∂θ′·ΔT²/2 +
   /// ∂p/∂θ̇′·ΔT, b₁ = ∂p/∂θ′·ΔT³/6 + ∂p/∂θ̇′·ΔT²/2 + ∂p/∂θ̈′·ΔT; A = [[I, a₁ʳ, a₂ʳ, a₁ᵖ, a₂ᵖ], [0, J, 0], [0, 0, J]]
   /// with J = [[1, ΔT], [0, 1]], B = [[b₁ʳ, b₁ᵖ], [ΔT²/2, 0], [ΔT, 0], [0, ΔT²/2], [0, ΔT]].
   static void buildLinearModel(const SupportLegZmpDerivatives<Scalar>& d,
-                               const ZmpLqrBalancerParameters<Scalar>& p, StateMatrix& A, InputMatrix& B) noexcept {
-    const Scalar dt = p.dt;
-    const Scalar dt2 = dt * dt / Scalar(2);
-    const Scalar dt3 = dt * dt * dt / Scalar(6);
-    A.setIdentity();
-    B.setZero();
-    for (int pair = 0; pair < 2; ++pair) {
-      const auto& hip = pair == 0 ? d.hip_roll : d.hip_pitch;
-      const auto& ankle = pair == 0 ? d.ankle_roll : d.ankle_pitch;
-      const Scalar beta = pair == 0 ? p.roll_coupling : p.pitch_coupling;
-      const Eigen::Matrix<Scalar, 2, 3> paired = hip + beta * ankle;  // Wenk & Röfer 2014, eq. (11)
-      A.template block<2, 1>(0, 2 + 2 * pair) = paired.col(0) * dt;
-      A.template block<2, 1>(0, 3 + 2 * pair) = paired.col(0) * dt2 + paired.col(1) * dt;
-      B.template block<2, 1>(0, pair) = paired.col(0) * dt3 + paired.col(1) * dt2 + paired.col(2) * dt;
-      A(2 + 2 * pair, 3 + 2 * pair) = dt;
-      B(2 + 2 * pair, pair) = dt2;
-      B(3 + 2 * pair, pair) = dt;
-    }
-  }
+                               const ZmpLqrBalancerParameters<Scalar>& p, StateMatrix& A, InputMatrix& B) noexcept;
 
   /// Pair motion back to rest at zero offset.
   void reset() noexcept {
@@ -128,35 +79,7 @@ class ZmpLqrBalancer {
   /// input or a gain that overflowed), NotPositiveDefinite (recursion broke down); then the pair motion (θ′, θ̇′, θ̈′)
   /// and `step` are left unchanged (only A() and B() show the rejected cycle's linear model).
   Status update(const SupportLegZmpDerivatives<Scalar>& derivatives, const Vector2& zmp, const Vector2& zmp_demanded,
-                ZmpLqrBalancerStep<Scalar>& step) noexcept {
-    if (!zmp.allFinite() || !zmp_demanded.allFinite() || !derivatives.hip_pitch.allFinite() ||
-        !derivatives.ankle_pitch.allFinite() || !derivatives.hip_roll.allFinite() ||
-        !derivatives.ankle_roll.allFinite()) {
-      return Status::InvalidInput;
-    }
-    buildLinearModel(derivatives, parameters_, A_, B_);
-    Eigen::Matrix<Scalar, 2, 6> gain;
-    if (!structuredGain(gain)) {
-      return Status::NotPositiveDefinite;
-    }
-    if (!gain.allFinite()) {
-      return Status::InvalidInput;
-    }
-    step.gain = gain;
-    StateVector x;
-    x << zmp - zmp_demanded, velocity_(0), acceleration_(0), velocity_(1), acceleration_(1);
-    step.jerk.noalias() = -step.gain * x;
-    const Scalar dt = parameters_.dt;
-    angle_ += dt * velocity_ + (dt * dt / Scalar(2)) * acceleration_ + (dt * dt * dt / Scalar(6)) * step.jerk;
-    velocity_ += dt * acceleration_ + (dt * dt / Scalar(2)) * step.jerk;
-    acceleration_ += dt * step.jerk;
-    step.pair_angle = angle_;
-    step.hip_roll_offset = angle_(0);
-    step.ankle_roll_offset = parameters_.roll_coupling * angle_(0);
-    step.hip_pitch_offset = angle_(1);
-    step.ankle_pitch_offset = parameters_.pitch_coupling * angle_(1);
-    return Status::Ok;
-  }
+                ZmpLqrBalancerStep<Scalar>& step) noexcept;
 
   const ZmpLqrBalancerParameters<Scalar>& parameters() const noexcept { return parameters_; }
   /// The model of the last update() (or of zero derivatives before the first).
@@ -192,51 +115,7 @@ class ZmpLqrBalancer {
 
   /// K from P_k by eqs. (15), (16) (the recursion of FiniteHorizonLqr, same convention), written out for
   /// A = [[I, M], [0, D]], B = [[Be], [Bs]] with only M and Be changing from cycle to cycle.
-  bool structuredGain(Eigen::Matrix<Scalar, 2, 6>& gain) noexcept {
-    const ErrorBlock M = A_.template block<2, 4>(0, 2);
-    const Eigen::Matrix<Scalar, 2, 2> Be = B_.template topRows<2>();
-    StateMatrix& P = costToGo_;
-    P = Q_;
-    Eigen::Matrix<Scalar, 2, 6> L;  // BᵀPA
-    for (int step = 0;; ++step) {
-      const Eigen::Matrix<Scalar, 2, 2> Pee = P.template topLeftCorner<2, 2>();
-      const ErrorBlock Pes = P.template topRightCorner<2, 4>();
-      const PairBlock Pss = P.template bottomRightCorner<4, 4>();
-      // PB = [Ve; Vs], S = R + BᵀPB, BᵀPA = [Veᵀ, VeᵀM + VsᵀD].
-      Eigen::Matrix<Scalar, 2, 2> Ve = Pee * Be;
-      Ve += timesBs(Pes);
-      Eigen::Matrix<Scalar, 4, 2> Vs = Pes.transpose() * Be;
-      Vs += timesBs(Pss);
-      Eigen::Matrix<Scalar, 2, 2> S = R_ + Be.transpose() * Ve;
-      S.row(0) += b0_ * Vs.row(0) + b1_ * Vs.row(1);
-      S.row(1) += b0_ * Vs.row(2) + b1_ * Vs.row(3);
-      L.template leftCols<2>() = Ve.transpose();
-      L.template rightCols<4>() = Ve.transpose() * M + timesD(Vs.transpose());
-      const Scalar det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
-      if (!(S(0, 0) > Scalar(0) && det > Scalar(0))) {
-        return false;
-      }
-      Eigen::Matrix<Scalar, 2, 2> inverse;
-      inverse << S(1, 1), -S(0, 1), -S(1, 0), S(0, 0);
-      gain.noalias() = (inverse / det) * L;
-      if (step == parameters_.horizon) {
-        return true;
-      }
-      // AᵀPA = [[Pee, T], [Tᵀ, MᵀT + DᵀU]] with T = PeeM + PesD, U = PesᵀM + PssD.
-      ErrorBlock T = Pee * M;
-      T += timesD(Pes);
-      PairBlock U = Pes.transpose() * M;
-      U += timesD(Pss);
-      PairBlock lower = M.transpose() * T;
-      lower += timesD(U.transpose()).transpose();
-      P.template topLeftCorner<2, 2>() = Pee;
-      P.template topRightCorner<2, 4>() = T;
-      P.template bottomLeftCorner<4, 2>() = T.transpose();
-      P.template bottomRightCorner<4, 4>() = lower;
-      P.noalias() -= L.transpose() * gain;
-      P = Scalar(0.5) * (P + P.transpose()).eval() + Q_;
-    }
-  }
+  bool structuredGain(Eigen::Matrix<Scalar, 2, 6>& gain) noexcept;
 
   ZmpLqrBalancerParameters<Scalar> parameters_;
   StateMatrix Q_;
@@ -251,4 +130,160 @@ class ZmpLqrBalancer {
   Vector2 acceleration_ = Vector2::Zero();
 };
 
+// The members above that a cycle or a construction runs, defined after the class so that an explicit instantiation
+// declaration (below) keeps them out of a program that takes them from an instance library.
+
+template <typename Scalar>
+ZmpLqrBalancer<Scalar>::ZmpLqrBalancer(const ZmpLqrBalancerParameters<Scalar>& parameters) : parameters_(parameters) {
+  const std::string problem = describeInvalid(parameters);
+  if (!problem.empty()) {
+    throw std::invalid_argument("ZmpLqrBalancer: " + problem);
+  }
+  Q_.setZero();
+  Q_.diagonal() << parameters.error_weight, parameters.error_weight, parameters.velocity_weight,
+      parameters.acceleration_weight, parameters.velocity_weight, parameters.acceleration_weight;
+  R_ = Eigen::Matrix<Scalar, 2, 2>::Identity() * parameters.jerk_weight;
+  b0_ = parameters.dt * parameters.dt / Scalar(2);
+  b1_ = parameters.dt;
+  buildLinearModel(SupportLegZmpDerivatives<Scalar>{}, parameters, A_, B_);
+}
+
+template <typename Scalar>
+std::string ZmpLqrBalancer<Scalar>::describeInvalid(const ZmpLqrBalancerParameters<Scalar>& p) {
+  std::ostringstream message;
+  const auto positive = [](Scalar value) { return isFinite(value) && value > Scalar(0); };
+  if (!positive(p.dt)) {
+    message << "dt = " << p.dt << " must be finite and positive";
+  } else if (!isFinite(p.roll_coupling) || !isFinite(p.pitch_coupling)) {
+    message << "couplings (beta) must be finite";
+  } else if (!positive(p.error_weight)) {
+    message << "error_weight = " << p.error_weight << " must be finite and positive";
+  } else if (!(isFinite(p.velocity_weight) && p.velocity_weight >= Scalar(0))) {
+    message << "velocity_weight = " << p.velocity_weight << " must be finite and non-negative";
+  } else if (!(isFinite(p.acceleration_weight) && p.acceleration_weight >= Scalar(0))) {
+    message << "acceleration_weight = " << p.acceleration_weight << " must be finite and non-negative";
+  } else if (!positive(p.jerk_weight)) {
+    message << "jerk_weight = " << p.jerk_weight << " must be finite and positive";
+  } else if (p.horizon < 0) {
+    message << "horizon = " << p.horizon << " must be non-negative";
+  }
+  return message.str();
+}
+
+template <typename Scalar>
+void ZmpLqrBalancer<Scalar>::buildLinearModel(const SupportLegZmpDerivatives<Scalar>& d,
+                                              const ZmpLqrBalancerParameters<Scalar>& p, StateMatrix& A,
+                                              InputMatrix& B) noexcept {
+  const Scalar dt = p.dt;
+  const Scalar dt2 = dt * dt / Scalar(2);
+  const Scalar dt3 = dt * dt * dt / Scalar(6);
+  A.setIdentity();
+  B.setZero();
+  for (int pair = 0; pair < 2; ++pair) {
+    const auto& hip = pair == 0 ? d.hip_roll : d.hip_pitch;
+    const auto& ankle = pair == 0 ? d.ankle_roll : d.ankle_pitch;
+    const Scalar beta = pair == 0 ? p.roll_coupling : p.pitch_coupling;
+    const Eigen::Matrix<Scalar, 2, 3> paired = hip + beta * ankle;  // Wenk & Röfer 2014, eq. (11)
+    A.template block<2, 1>(0, 2 + 2 * pair) = paired.col(0) * dt;
+    A.template block<2, 1>(0, 3 + 2 * pair) = paired.col(0) * dt2 + paired.col(1) * dt;
+    B.template block<2, 1>(0, pair) = paired.col(0) * dt3 + paired.col(1) * dt2 + paired.col(2) * dt;
+    A(2 + 2 * pair, 3 + 2 * pair) = dt;
+    B(2 + 2 * pair, pair) = dt2;
+    B(3 + 2 * pair, pair) = dt;
+  }
+}
+
+template <typename Scalar>
+Status ZmpLqrBalancer<Scalar>::update(const SupportLegZmpDerivatives<Scalar>& derivatives, const Vector2& zmp,
+                                      const Vector2& zmp_demanded, ZmpLqrBalancerStep<Scalar>& step) noexcept {
+  if (!zmp.allFinite() || !zmp_demanded.allFinite() || !derivatives.hip_pitch.allFinite() ||
+      !derivatives.ankle_pitch.allFinite() || !derivatives.hip_roll.allFinite() ||
+      !derivatives.ankle_roll.allFinite()) {
+    return Status::InvalidInput;
+  }
+  buildLinearModel(derivatives, parameters_, A_, B_);
+  Eigen::Matrix<Scalar, 2, 6> gain;
+  if (!structuredGain(gain)) {
+    return Status::NotPositiveDefinite;
+  }
+  if (!gain.allFinite()) {
+    return Status::InvalidInput;
+  }
+  step.gain = gain;
+  StateVector x;
+  x << zmp - zmp_demanded, velocity_(0), acceleration_(0), velocity_(1), acceleration_(1);
+  step.jerk.noalias() = -step.gain * x;
+  const Scalar dt = parameters_.dt;
+  angle_ += dt * velocity_ + (dt * dt / Scalar(2)) * acceleration_ + (dt * dt * dt / Scalar(6)) * step.jerk;
+  velocity_ += dt * acceleration_ + (dt * dt / Scalar(2)) * step.jerk;
+  acceleration_ += dt * step.jerk;
+  step.pair_angle = angle_;
+  step.hip_roll_offset = angle_(0);
+  step.ankle_roll_offset = parameters_.roll_coupling * angle_(0);
+  step.hip_pitch_offset = angle_(1);
+  step.ankle_pitch_offset = parameters_.pitch_coupling * angle_(1);
+  return Status::Ok;
+}
+
+template <typename Scalar>
+bool ZmpLqrBalancer<Scalar>::structuredGain(Eigen::Matrix<Scalar, 2, 6>& gain) noexcept {
+  const ErrorBlock M = A_.template block<2, 4>(0, 2);
+  const Eigen::Matrix<Scalar, 2, 2> Be = B_.template topRows<2>();
+  StateMatrix& P = costToGo_;
+  P = Q_;
+  Eigen::Matrix<Scalar, 2, 6> L;  // BᵀPA
+  for (int step = 0;; ++step) {
+    const Eigen::Matrix<Scalar, 2, 2> Pee = P.template topLeftCorner<2, 2>();
+    const ErrorBlock Pes = P.template topRightCorner<2, 4>();
+    const PairBlock Pss = P.template bottomRightCorner<4, 4>();
+    // PB = [Ve; Vs], S = R + BᵀPB, BᵀPA = [Veᵀ, VeᵀM + VsᵀD].
+    Eigen::Matrix<Scalar, 2, 2> Ve = Pee * Be;
+    Ve += timesBs(Pes);
+    Eigen::Matrix<Scalar, 4, 2> Vs = Pes.transpose() * Be;
+    Vs += timesBs(Pss);
+    Eigen::Matrix<Scalar, 2, 2> S = R_ + Be.transpose() * Ve;
+    S.row(0) += b0_ * Vs.row(0) + b1_ * Vs.row(1);
+    S.row(1) += b0_ * Vs.row(2) + b1_ * Vs.row(3);
+    L.template leftCols<2>() = Ve.transpose();
+    L.template rightCols<4>() = Ve.transpose() * M + timesD(Vs.transpose());
+    const Scalar det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
+    if (!(S(0, 0) > Scalar(0) && det > Scalar(0))) {
+      return false;
+    }
+    Eigen::Matrix<Scalar, 2, 2> inverse;
+    inverse << S(1, 1), -S(0, 1), -S(1, 0), S(0, 0);
+    gain.noalias() = (inverse / det) * L;
+    if (step == parameters_.horizon) {
+      return true;
+    }
+    // AᵀPA = [[Pee, T], [Tᵀ, MᵀT + DᵀU]] with T = PeeM + PesD, U = PesᵀM + PssD.
+    ErrorBlock T = Pee * M;
+    T += timesD(Pes);
+    PairBlock U = Pes.transpose() * M;
+    U += timesD(Pss);
+    PairBlock lower = M.transpose() * T;
+    lower += timesD(U.transpose()).transpose();
+    P.template topLeftCorner<2, 2>() = Pee;
+    P.template topRightCorner<2, 4>() = T;
+    P.template bottomLeftCorner<4, 2>() = T.transpose();
+    P.template bottomRightCorner<4, 4>() = lower;
+    P.noalias() -= L.transpose() * gain;
+    P = Scalar(0.5) * (P + P.transpose()).eval() + Q_;
+  }
+}
+
 }  // namespace kickdyn
+
+// Compiled once where a program says so (as kick_engine.hpp does for the engine): with KICKDYN_EXTERN_CORE_DOUBLE or
+// _FLOAT a program takes these members from the instance library it links (src/precompiled_core.cpp,
+// tests/support/core_instance.cpp; docs/benchmarks.md, "Build and CI time").
+#ifdef KICKDYN_EXTERN_CORE_DOUBLE
+namespace kickdyn {
+extern template class ZmpLqrBalancer<double>;
+}  // namespace kickdyn
+#endif
+#ifdef KICKDYN_EXTERN_CORE_FLOAT
+namespace kickdyn {
+extern template class ZmpLqrBalancer<float>;
+}  // namespace kickdyn
+#endif

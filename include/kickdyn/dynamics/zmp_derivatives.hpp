@@ -170,3 +170,24 @@ KICKDYN_FLATTEN Status computeZmpDerivatives(const Model<Scalar>& model, Workspa
 }
 
 }  // namespace kickdyn
+
+// Both passes compiled once where a program says so (as model.hpp's constructor): with KICKDYN_EXTERN_CORE_DOUBLE or
+// _FLOAT a program takes them from the instance library it links (src/precompiled_core.cpp,
+// tests/support/core_instance.cpp).
+#define KICKDYN_ZMP_DERIVATIVES_INSTANCES(PREFIX, S)                                                                 \
+  PREFIX template Status computeZmpDerivatives<S>(const Model<S>&, Workspace<S>&, const detail::ConstVectorRef<S>&,  \
+                                                  const detail::ConstVectorRef<S>&, const detail::ConstVectorRef<S>&, \
+                                                  const ZmpSettings<S>&, ZmpDerivatives<S>&) noexcept;                \
+  PREFIX template Status computeZmpDerivatives<S>(const Model<S>&, Workspace<S>&, const detail::ConstVectorRef<S>&,  \
+                                                  const detail::ConstVectorRef<S>&, const detail::ConstVectorRef<S>&, \
+                                                  const ZmpSettings<S>&, ZmpOnlyDerivatives<S>&) noexcept;
+#ifdef KICKDYN_EXTERN_CORE_DOUBLE
+namespace kickdyn {
+KICKDYN_ZMP_DERIVATIVES_INSTANCES(extern, double)
+}  // namespace kickdyn
+#endif
+#ifdef KICKDYN_EXTERN_CORE_FLOAT
+namespace kickdyn {
+KICKDYN_ZMP_DERIVATIVES_INSTANCES(extern, float)
+}  // namespace kickdyn
+#endif

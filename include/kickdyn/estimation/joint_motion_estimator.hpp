@@ -83,69 +83,7 @@ class JointMotionEstimator
   using GyroJacobian = typename SupportLegGyroModel<Scalar, kLegCoordinates>::Jacobian;
 
   /// Throws std::invalid_argument naming the first bad value of `config`.
-  JointMotionEstimator(const Model<Scalar>& model, const JointMotionEstimatorConfig& config)
-      : Base(model.numCoordinates(), validated(model, config).command_delay_cycles, config.cycle_time),
-        model_(model),
-        workspace_(model_),
-        config_(config),
-        gyro_models_{SupportLegGyroModel<Scalar, kLegCoordinates>(model_, config.legs[0].sole_link, config.imu_link,
-                                                                  config.legs[0].joint_names),
-                     SupportLegGyroModel<Scalar, kLegCoordinates>(model_, config.legs[1].sole_link, config.imu_link,
-                                                                  config.legs[1].joint_names)} {
-    const Eigen::Index n = model_.numCoordinates();
-    lower_ = Eigen::Map<const Eigen::VectorXd>(config.lower_limits.data(), n).cast<Scalar>();
-    upper_ = Eigen::Map<const Eigen::VectorXd>(config.upper_limits.data(), n).cast<Scalar>();
-    margin_ = static_cast<Scalar>(config.limit_margin);
-    gyro_range_ = static_cast<Scalar>(config.gyro_range);
-    support_leg_ = config.support_leg;
-
-    // Which filter owns each coordinate: leg slots first (a coordinate may be in both legs), else a joint filter.
-    leg_slot_.assign(static_cast<std::size_t>(2 * n), -1);
-    for (int leg = 0; leg < 2; ++leg) {
-      for (int i = 0; i < kLegCoordinates; ++i) {
-        leg_slot_[static_cast<std::size_t>(2 * gyro_models_[static_cast<std::size_t>(leg)].coordinate(i) + leg)] = i;
-      }
-    }
-    joint_filter_of_.assign(static_cast<std::size_t>(n), -1);
-    for (Eigen::Index c = 0; c < n; ++c) {
-      if (legSlot(0, c) < 0 && legSlot(1, c) < 0) {
-        joint_filter_of_[static_cast<std::size_t>(c)] = static_cast<int>(joint_filter_coordinate_.size());
-        joint_filter_coordinate_.push_back(c);
-      }
-    }
-    joint_filters_.resize(joint_filter_coordinate_.size());
-
-    const Scalar t = this->cycleTime();
-    joint_f_ << Scalar(1), t, Scalar(0.5) * t * t, Scalar(0), Scalar(1), t, Scalar(0), Scalar(0), Scalar(1);
-    const Eigen::Matrix<Scalar, 3, 1> process_variance(
-        static_cast<Scalar>(config.position_stddev * config.position_stddev),
-        static_cast<Scalar>(config.velocity_stddev * config.velocity_stddev),
-        static_cast<Scalar>(config.acceleration_stddev * config.acceleration_stddev));
-    joint_g_ = process_variance.cwiseSqrt().asDiagonal();
-    const Eigen::Matrix<Scalar, 3, 1> initial_variance(
-        static_cast<Scalar>(config.initial_position_stddev * config.initial_position_stddev),
-        static_cast<Scalar>(config.initial_velocity_stddev * config.initial_velocity_stddev),
-        static_cast<Scalar>(config.initial_acceleration_stddev * config.initial_acceleration_stddev));
-    joint_p0_ = initial_variance.asDiagonal();
-    leg_f_.setZero();
-    leg_g_.setZero();
-    leg_p0_.setZero();
-    leg_h_.setZero();
-    for (int i = 0; i < kLegCoordinates; ++i) {
-      leg_f_.template block<3, 3>(3 * i, 3 * i) = joint_f_;
-      leg_g_.template block<3, 3>(3 * i, 3 * i) = joint_g_;
-      leg_p0_.template block<3, 3>(3 * i, 3 * i) = joint_p0_;
-      leg_h_(i, 3 * i) = Scalar(1);
-    }
-    const Scalar r = static_cast<Scalar>(config.measurement_variance);
-    joint_r_(0, 0) = r;
-    leg_r_ = r * LegMeasurementCovariance::Identity();
-    gyro_variance_ = static_cast<Scalar>(config.gyro_stddev * config.gyro_stddev);
-    gyro_axes_ = config.gyro_axes;
-
-    accepted_.assign(static_cast<std::size_t>(n), false);
-    resetFilters();
-  }
+  JointMotionEstimator(const Model<Scalar>& model, const JointMotionEstimatorConfig& config);
 
   /// The constructor's checks of `config` for `model` (std::invalid_argument naming the first bad value).
   static JointMotionEstimatorConfig validatedConfig(const Model<Scalar>& model, const JointMotionEstimatorConfig& config) {
@@ -159,53 +97,7 @@ class JointMotionEstimator
   /// is still the filters' prediction for the rest.
   // Wenk & Röfer 2014, Sect. 3.1; Belanger 1992
   Status update(const Eigen::Ref<const VectorX>& command, const Eigen::Ref<const VectorX>& measured,
-                const Eigen::Ref<const Vector3>& gyro) noexcept {
-    const Status begun = this->beginCycle(command, measured);
-    if (begun != Status::Ok) {
-      return begun;
-    }
-    const Eigen::Index n = model_.numCoordinates();
-    int rejected_joints = 0;
-    for (Eigen::Index c = 0; c < n; ++c) {
-      const Scalar value = measured(c);
-      const bool ok = isFinite(value) && value >= lower_(c) - margin_ && value <= upper_(c) + margin_;
-      accepted_[static_cast<std::size_t>(c)] = ok;
-      rejected_joints += ok ? 0 : 1;
-    }
-    bool all_used = rejected_joints == 0;
-    const VectorX& commanded_q = this->commandedPosition();
-
-    for (std::size_t k = 0; k < joint_filters_.size(); ++k) {
-      auto& filter = joint_filters_[k];
-      const Eigen::Index c = joint_filter_coordinate_[k];
-      filter.predictWithNoiseFactor(joint_f_, joint_g_);
-      if (accepted_[static_cast<std::size_t>(c)]) {
-        const Eigen::Matrix<Scalar, 1, 1> z(measured(c) - commanded_q(c));
-        all_used = filter.update(z, joint_h_, joint_r_) == Status::Ok && all_used;
-      }
-    }
-    for (int leg = 0; leg < 2; ++leg) {
-      auto& filter = leg_filters_[static_cast<std::size_t>(leg)];
-      const auto& gyro_model = gyro_models_[static_cast<std::size_t>(leg)];
-      filter.predictWithNoiseFactor(leg_f_, leg_g_);
-      bool leg_accepted = true;
-      Eigen::Matrix<Scalar, kLegCoordinates, 1> z;
-      for (int i = 0; i < kLegCoordinates; ++i) {
-        const Eigen::Index c = gyro_model.coordinate(i);
-        leg_accepted = leg_accepted && accepted_[static_cast<std::size_t>(c)];
-        z(i) = leg_accepted ? measured(c) - commanded_q(c) : Scalar(0);
-      }
-      if (leg_accepted) {
-        all_used = filter.update(z, leg_h_, leg_r_) == Status::Ok && all_used;
-      }
-    }
-
-    const bool gyro_used = updateWithGyro(gyro);
-    this->recordSensorUse(rejected_joints, gyro_used);
-    all_used = all_used && gyro_used;
-    composeEstimate();
-    return all_used ? Status::Ok : Status::SensorRejected;
-  }
+                const Eigen::Ref<const Vector3>& gyro) noexcept;
 
   /// Chooses the leg whose filter takes the gyro (index into the configured legs); InvalidInput if not 0 or 1.
   Status setSupportLeg(int leg) noexcept {
@@ -238,124 +130,19 @@ class JointMotionEstimator
     return leg_slot_[static_cast<std::size_t>(2 * coordinate + leg)];
   }
 
-  static JointMotionEstimatorConfig validated(const Model<Scalar>& model, const JointMotionEstimatorConfig& config) {
-    const std::string where = "kickdyn::JointMotionEstimator: ";
-    auto positive = [&](double value, const char* name) {
-      if (!(std::isfinite(value) && value > 0.0)) {
-        throw std::invalid_argument(where + name + " = " + std::to_string(value) + " must be positive and finite");
-      }
-    };
-    positive(config.cycle_time, "cycle_time");
-    positive(config.position_stddev, "position_stddev");
-    positive(config.velocity_stddev, "velocity_stddev");
-    positive(config.acceleration_stddev, "acceleration_stddev");
-    positive(config.measurement_variance, "measurement_variance");
-    positive(config.gyro_stddev, "gyro_stddev");
-    positive(config.gyro_range, "gyro_range");
-    positive(config.initial_position_stddev, "initial_position_stddev");
-    positive(config.initial_velocity_stddev, "initial_velocity_stddev");
-    positive(config.initial_acceleration_stddev, "initial_acceleration_stddev");
-    if (config.command_delay_cycles < 0 || config.command_delay_cycles > kMaxDelay) {
-      throw std::invalid_argument(where + "command_delay_cycles = " + std::to_string(config.command_delay_cycles) +
-                                  " outside 0.." + std::to_string(kMaxDelay));
-    }
-    if (config.gyro_axes != 2 && config.gyro_axes != 3) {
-      throw std::invalid_argument(where + "gyro_axes = " + std::to_string(config.gyro_axes) + " must be 2 or 3");
-    }
-    if (!(std::isfinite(config.limit_margin) && config.limit_margin >= 0.0)) {
-      throw std::invalid_argument(where + "limit_margin = " + std::to_string(config.limit_margin) +
-                                  " must be non-negative and finite");
-    }
-    if (config.support_leg != 0 && config.support_leg != 1) {
-      throw std::invalid_argument(where + "support_leg = " + std::to_string(config.support_leg) + " must be 0 or 1");
-    }
-    const auto n = static_cast<std::size_t>(model.numCoordinates());
-    if (config.lower_limits.size() != n || config.upper_limits.size() != n) {
-      throw std::invalid_argument(where + "joint limits given for " + std::to_string(config.lower_limits.size()) +
-                                  " / " + std::to_string(config.upper_limits.size()) + " coordinates, model has " +
-                                  std::to_string(n));
-    }
-    for (std::size_t c = 0; c < n; ++c) {
-      const double lower = config.lower_limits[c];
-      const double upper = config.upper_limits[c];
-      if (std::isnan(lower) || std::isnan(upper) || lower > upper) {
-        throw std::invalid_argument(where + "limits of '" + model.coordinateName(static_cast<Eigen::Index>(c)) +
-                                    "' [" + std::to_string(lower) + ", " + std::to_string(upper) + "] are invalid");
-      }
-    }
-    model.requireLink(config.imu_link);
-    return config;
-  }
+  static JointMotionEstimatorConfig validated(const Model<Scalar>& model, const JointMotionEstimatorConfig& config);
 
-  void resetFilters() noexcept {
-    for (auto& filter : joint_filters_) {
-      filter.reset(Eigen::Matrix<Scalar, 3, 1>::Zero(), joint_p0_);
-    }
-    for (auto& filter : leg_filters_) {
-      filter.reset(Eigen::Matrix<Scalar, kLegStates, 1>::Zero(), leg_p0_);
-    }
-  }
+  void resetFilters() noexcept;
 
   // True if the gyro was used (it is never used for a non-finite or out-of-range value). An extended-filter
   // update: ω = imu_J_leg(θ) θ̇ linearised at the estimate (θ̂, θ̂̇) in both the angles and the rates,
   //   ω_gyro − J θ̇_c + D Δθ̂ = D Δθ + J Δθ̇ + v,  J = imu_J_leg(θ̂),  D = ∂ω/∂θ at θ̂̇.
   // Without D (J alone, as if J did not depend on the angles) an angle error e leaves a gyro residual D e that the
   // precise gyro forces into the rates, which integrate into a larger e: the loop diverged on the simulated plant.
-  bool updateWithGyro(const Eigen::Ref<const Vector3>& gyro) noexcept {
-    for (int axis = 0; axis < gyro_axes_; ++axis) {
-      if (!isFinite(gyro(axis)) || gyro(axis) > gyro_range_ || gyro(axis) < -gyro_range_) {
-        return false;
-      }
-    }
-    composeEstimate();
-    const auto& gyro_model = gyro_models_[static_cast<std::size_t>(support_leg_)];
-    GyroJacobian imu_J_leg;
-    if (gyro_model.compute(model_, workspace_, this->position(), imu_J_leg) != Status::Ok) {
-      return false;
-    }
-    auto& filter = leg_filters_[static_cast<std::size_t>(support_leg_)];
-    Eigen::Matrix<Scalar, kLegCoordinates, 1> commanded_rates;
-    Eigen::Matrix<Scalar, kLegCoordinates, 1> estimated_rates;
-    Eigen::Matrix<Scalar, kLegCoordinates, 1> angle_differences;
-    for (int i = 0; i < kLegCoordinates; ++i) {
-      const Eigen::Index c = gyro_model.coordinate(i);
-      commanded_rates(i) = this->commandedVelocity()(c);
-      estimated_rates(i) = this->velocity()(c);
-      angle_differences(i) = filter.state()(3 * i);
-    }
-    GyroJacobian domega_dtheta;
-    gyro_model.angleJacobian(imu_J_leg, estimated_rates, domega_dtheta);
-    const Vector3 z = gyro - imu_J_leg * commanded_rates + domega_dtheta * angle_differences;
-    Eigen::Matrix<Scalar, 3, kLegStates> h = Eigen::Matrix<Scalar, 3, kLegStates>::Zero();
-    for (int i = 0; i < kLegCoordinates; ++i) {
-      h.col(3 * i) = domega_dtheta.col(i);
-      h.col(3 * i + 1) = imu_J_leg.col(i);
-    }
-    if (gyro_axes_ == 2) {
-      const Eigen::Matrix<Scalar, 2, 1> z2 = z.template head<2>();
-      const Eigen::Matrix<Scalar, 2, kLegStates> h2 = h.template topRows<2>();
-      const Eigen::Matrix<Scalar, 2, 2> r2 = gyro_variance_ * Eigen::Matrix<Scalar, 2, 2>::Identity();
-      return filter.update(z2, h2, r2) == Status::Ok;
-    }
-    const Eigen::Matrix<Scalar, 3, 3> r3 = gyro_variance_ * Eigen::Matrix<Scalar, 3, 3>::Identity();
-    return filter.update(z, h, r3) == Status::Ok;
-  }
+  bool updateWithGyro(const Eigen::Ref<const Vector3>& gyro) noexcept;
 
   // θ = θ_c + Δθ (and rates), each coordinate from its owning filter.
-  void composeEstimate() noexcept {
-    const Eigen::Index n = model_.numCoordinates();
-    for (Eigen::Index c = 0; c < n; ++c) {
-      Eigen::Matrix<Scalar, 3, 1> difference;
-      const int joint_filter = joint_filter_of_[static_cast<std::size_t>(c)];
-      if (joint_filter >= 0) {
-        difference = joint_filters_[static_cast<std::size_t>(joint_filter)].state();
-      } else {
-        const int leg = legSlot(support_leg_, c) >= 0 ? support_leg_ : 1 - support_leg_;
-        difference = leg_filters_[static_cast<std::size_t>(leg)].state().template segment<3>(3 * legSlot(leg, c));
-      }
-      this->setEstimate(c, difference);
-    }
-  }
+  void composeEstimate() noexcept;
 
   Model<Scalar> model_;
   Workspace<Scalar> workspace_;
@@ -388,4 +175,257 @@ class JointMotionEstimator
   int support_leg_ = 0;
 };
 
+// The members that a construction or a cycle runs, defined after the class so that an explicit instantiation
+// declaration (end of file) keeps them out of a program that takes them from an instance library.
+
+template <typename Scalar, int kLegCoordinates, int kMaxDelay>
+JointMotionEstimator<Scalar, kLegCoordinates, kMaxDelay>::JointMotionEstimator(const Model<Scalar>& model,
+                                                           const JointMotionEstimatorConfig& config)
+    : Base(model.numCoordinates(), validated(model, config).command_delay_cycles, config.cycle_time),
+      model_(model),
+      workspace_(model_),
+      config_(config),
+      gyro_models_{SupportLegGyroModel<Scalar, kLegCoordinates>(model_, config.legs[0].sole_link, config.imu_link,
+                                                                config.legs[0].joint_names),
+                   SupportLegGyroModel<Scalar, kLegCoordinates>(model_, config.legs[1].sole_link, config.imu_link,
+                                                                config.legs[1].joint_names)} {
+  const Eigen::Index n = model_.numCoordinates();
+  lower_ = Eigen::Map<const Eigen::VectorXd>(config.lower_limits.data(), n).cast<Scalar>();
+  upper_ = Eigen::Map<const Eigen::VectorXd>(config.upper_limits.data(), n).cast<Scalar>();
+  margin_ = static_cast<Scalar>(config.limit_margin);
+  gyro_range_ = static_cast<Scalar>(config.gyro_range);
+  support_leg_ = config.support_leg;
+
+  // Which filter owns each coordinate: leg slots first (a coordinate may be in both legs), else a joint filter.
+  leg_slot_.assign(static_cast<std::size_t>(2 * n), -1);
+  for (int leg = 0; leg < 2; ++leg) {
+    for (int i = 0; i < kLegCoordinates; ++i) {
+      leg_slot_[static_cast<std::size_t>(2 * gyro_models_[static_cast<std::size_t>(leg)].coordinate(i) + leg)] = i;
+    }
+  }
+  joint_filter_of_.assign(static_cast<std::size_t>(n), -1);
+  for (Eigen::Index c = 0; c < n; ++c) {
+    if (legSlot(0, c) < 0 && legSlot(1, c) < 0) {
+      joint_filter_of_[static_cast<std::size_t>(c)] = static_cast<int>(joint_filter_coordinate_.size());
+      joint_filter_coordinate_.push_back(c);
+    }
+  }
+  joint_filters_.resize(joint_filter_coordinate_.size());
+
+  const Scalar t = this->cycleTime();
+  joint_f_ << Scalar(1), t, Scalar(0.5) * t * t, Scalar(0), Scalar(1), t, Scalar(0), Scalar(0), Scalar(1);
+  const Eigen::Matrix<Scalar, 3, 1> process_variance(
+      static_cast<Scalar>(config.position_stddev * config.position_stddev),
+      static_cast<Scalar>(config.velocity_stddev * config.velocity_stddev),
+      static_cast<Scalar>(config.acceleration_stddev * config.acceleration_stddev));
+  joint_g_ = process_variance.cwiseSqrt().asDiagonal();
+  const Eigen::Matrix<Scalar, 3, 1> initial_variance(
+      static_cast<Scalar>(config.initial_position_stddev * config.initial_position_stddev),
+      static_cast<Scalar>(config.initial_velocity_stddev * config.initial_velocity_stddev),
+      static_cast<Scalar>(config.initial_acceleration_stddev * config.initial_acceleration_stddev));
+  joint_p0_ = initial_variance.asDiagonal();
+  leg_f_.setZero();
+  leg_g_.setZero();
+  leg_p0_.setZero();
+  leg_h_.setZero();
+  for (int i = 0; i < kLegCoordinates; ++i) {
+    leg_f_.template block<3, 3>(3 * i, 3 * i) = joint_f_;
+    leg_g_.template block<3, 3>(3 * i, 3 * i) = joint_g_;
+    leg_p0_.template block<3, 3>(3 * i, 3 * i) = joint_p0_;
+    leg_h_(i, 3 * i) = Scalar(1);
+  }
+  const Scalar r = static_cast<Scalar>(config.measurement_variance);
+  joint_r_(0, 0) = r;
+  leg_r_ = r * LegMeasurementCovariance::Identity();
+  gyro_variance_ = static_cast<Scalar>(config.gyro_stddev * config.gyro_stddev);
+  gyro_axes_ = config.gyro_axes;
+
+  accepted_.assign(static_cast<std::size_t>(n), false);
+  resetFilters();
+}
+
+template <typename Scalar, int kLegCoordinates, int kMaxDelay>
+Status JointMotionEstimator<Scalar, kLegCoordinates, kMaxDelay>::update(const Eigen::Ref<const VectorX>& command,
+                                                                      const Eigen::Ref<const VectorX>& measured,
+                                                                      const Eigen::Ref<const Vector3>& gyro) noexcept {
+  const Status begun = this->beginCycle(command, measured);
+  if (begun != Status::Ok) {
+    return begun;
+  }
+  const Eigen::Index n = model_.numCoordinates();
+  int rejected_joints = 0;
+  for (Eigen::Index c = 0; c < n; ++c) {
+    const Scalar value = measured(c);
+    const bool ok = isFinite(value) && value >= lower_(c) - margin_ && value <= upper_(c) + margin_;
+    accepted_[static_cast<std::size_t>(c)] = ok;
+    rejected_joints += ok ? 0 : 1;
+  }
+  bool all_used = rejected_joints == 0;
+  const VectorX& commanded_q = this->commandedPosition();
+
+  for (std::size_t k = 0; k < joint_filters_.size(); ++k) {
+    auto& filter = joint_filters_[k];
+    const Eigen::Index c = joint_filter_coordinate_[k];
+    filter.predictWithNoiseFactor(joint_f_, joint_g_);
+    if (accepted_[static_cast<std::size_t>(c)]) {
+      const Eigen::Matrix<Scalar, 1, 1> z(measured(c) - commanded_q(c));
+      all_used = filter.update(z, joint_h_, joint_r_) == Status::Ok && all_used;
+    }
+  }
+  for (int leg = 0; leg < 2; ++leg) {
+    auto& filter = leg_filters_[static_cast<std::size_t>(leg)];
+    const auto& gyro_model = gyro_models_[static_cast<std::size_t>(leg)];
+    filter.predictWithNoiseFactor(leg_f_, leg_g_);
+    bool leg_accepted = true;
+    Eigen::Matrix<Scalar, kLegCoordinates, 1> z;
+    for (int i = 0; i < kLegCoordinates; ++i) {
+      const Eigen::Index c = gyro_model.coordinate(i);
+      leg_accepted = leg_accepted && accepted_[static_cast<std::size_t>(c)];
+      z(i) = leg_accepted ? measured(c) - commanded_q(c) : Scalar(0);
+    }
+    if (leg_accepted) {
+      all_used = filter.update(z, leg_h_, leg_r_) == Status::Ok && all_used;
+    }
+  }
+
+  const bool gyro_used = updateWithGyro(gyro);
+  this->recordSensorUse(rejected_joints, gyro_used);
+  all_used = all_used && gyro_used;
+  composeEstimate();
+  return all_used ? Status::Ok : Status::SensorRejected;
+}
+
+template <typename Scalar, int kLegCoordinates, int kMaxDelay>
+JointMotionEstimatorConfig JointMotionEstimator<Scalar, kLegCoordinates, kMaxDelay>::validated(
+    const Model<Scalar>& model, const JointMotionEstimatorConfig& config) {
+  const std::string where = "kickdyn::JointMotionEstimator: ";
+  auto positive = [&](double value, const char* name) {
+    if (!(std::isfinite(value) && value > 0.0)) {
+      throw std::invalid_argument(where + name + " = " + std::to_string(value) + " must be positive and finite");
+    }
+  };
+  positive(config.cycle_time, "cycle_time");
+  positive(config.position_stddev, "position_stddev");
+  positive(config.velocity_stddev, "velocity_stddev");
+  positive(config.acceleration_stddev, "acceleration_stddev");
+  positive(config.measurement_variance, "measurement_variance");
+  positive(config.gyro_stddev, "gyro_stddev");
+  positive(config.gyro_range, "gyro_range");
+  positive(config.initial_position_stddev, "initial_position_stddev");
+  positive(config.initial_velocity_stddev, "initial_velocity_stddev");
+  positive(config.initial_acceleration_stddev, "initial_acceleration_stddev");
+  if (config.command_delay_cycles < 0 || config.command_delay_cycles > kMaxDelay) {
+    throw std::invalid_argument(where + "command_delay_cycles = " + std::to_string(config.command_delay_cycles) +
+                                " outside 0.." + std::to_string(kMaxDelay));
+  }
+  if (config.gyro_axes != 2 && config.gyro_axes != 3) {
+    throw std::invalid_argument(where + "gyro_axes = " + std::to_string(config.gyro_axes) + " must be 2 or 3");
+  }
+  if (!(std::isfinite(config.limit_margin) && config.limit_margin >= 0.0)) {
+    throw std::invalid_argument(where + "limit_margin = " + std::to_string(config.limit_margin) +
+                                " must be non-negative and finite");
+  }
+  if (config.support_leg != 0 && config.support_leg != 1) {
+    throw std::invalid_argument(where + "support_leg = " + std::to_string(config.support_leg) + " must be 0 or 1");
+  }
+  const auto n = static_cast<std::size_t>(model.numCoordinates());
+  if (config.lower_limits.size() != n || config.upper_limits.size() != n) {
+    throw std::invalid_argument(where + "joint limits given for " + std::to_string(config.lower_limits.size()) +
+                                " / " + std::to_string(config.upper_limits.size()) + " coordinates, model has " +
+                                std::to_string(n));
+  }
+  for (std::size_t c = 0; c < n; ++c) {
+    const double lower = config.lower_limits[c];
+    const double upper = config.upper_limits[c];
+    if (std::isnan(lower) || std::isnan(upper) || lower > upper) {
+      throw std::invalid_argument(where + "limits of '" + model.coordinateName(static_cast<Eigen::Index>(c)) +
+                                  "' [" + std::to_string(lower) + ", " + std::to_string(upper) + "] are invalid");
+    }
+  }
+  model.requireLink(config.imu_link);
+  return config;
+}
+
+template <typename Scalar, int kLegCoordinates, int kMaxDelay>
+void JointMotionEstimator<Scalar, kLegCoordinates, kMaxDelay>::resetFilters() noexcept {
+  for (auto& filter : joint_filters_) {
+    filter.reset(Eigen::Matrix<Scalar, 3, 1>::Zero(), joint_p0_);
+  }
+  for (auto& filter : leg_filters_) {
+    filter.reset(Eigen::Matrix<Scalar, kLegStates, 1>::Zero(), leg_p0_);
+  }
+}
+
+template <typename Scalar, int kLegCoordinates, int kMaxDelay>
+bool JointMotionEstimator<Scalar, kLegCoordinates, kMaxDelay>::updateWithGyro(
+    const Eigen::Ref<const Vector3>& gyro) noexcept {
+  for (int axis = 0; axis < gyro_axes_; ++axis) {
+    if (!isFinite(gyro(axis)) || gyro(axis) > gyro_range_ || gyro(axis) < -gyro_range_) {
+      return false;
+    }
+  }
+  composeEstimate();
+  const auto& gyro_model = gyro_models_[static_cast<std::size_t>(support_leg_)];
+  GyroJacobian imu_J_leg;
+  if (gyro_model.compute(model_, workspace_, this->position(), imu_J_leg) != Status::Ok) {
+    return false;
+  }
+  auto& filter = leg_filters_[static_cast<std::size_t>(support_leg_)];
+  Eigen::Matrix<Scalar, kLegCoordinates, 1> commanded_rates;
+  Eigen::Matrix<Scalar, kLegCoordinates, 1> estimated_rates;
+  Eigen::Matrix<Scalar, kLegCoordinates, 1> angle_differences;
+  for (int i = 0; i < kLegCoordinates; ++i) {
+    const Eigen::Index c = gyro_model.coordinate(i);
+    commanded_rates(i) = this->commandedVelocity()(c);
+    estimated_rates(i) = this->velocity()(c);
+    angle_differences(i) = filter.state()(3 * i);
+  }
+  GyroJacobian domega_dtheta;
+  gyro_model.angleJacobian(imu_J_leg, estimated_rates, domega_dtheta);
+  const Vector3 z = gyro - imu_J_leg * commanded_rates + domega_dtheta * angle_differences;
+  Eigen::Matrix<Scalar, 3, kLegStates> h = Eigen::Matrix<Scalar, 3, kLegStates>::Zero();
+  for (int i = 0; i < kLegCoordinates; ++i) {
+    h.col(3 * i) = domega_dtheta.col(i);
+    h.col(3 * i + 1) = imu_J_leg.col(i);
+  }
+  if (gyro_axes_ == 2) {
+    const Eigen::Matrix<Scalar, 2, 1> z2 = z.template head<2>();
+    const Eigen::Matrix<Scalar, 2, kLegStates> h2 = h.template topRows<2>();
+    const Eigen::Matrix<Scalar, 2, 2> r2 = gyro_variance_ * Eigen::Matrix<Scalar, 2, 2>::Identity();
+    return filter.update(z2, h2, r2) == Status::Ok;
+  }
+  const Eigen::Matrix<Scalar, 3, 3> r3 = gyro_variance_ * Eigen::Matrix<Scalar, 3, 3>::Identity();
+  return filter.update(z, h, r3) == Status::Ok;
+}
+
+template <typename Scalar, int kLegCoordinates, int kMaxDelay>
+void JointMotionEstimator<Scalar, kLegCoordinates, kMaxDelay>::composeEstimate() noexcept {
+  const Eigen::Index n = model_.numCoordinates();
+  for (Eigen::Index c = 0; c < n; ++c) {
+    Eigen::Matrix<Scalar, 3, 1> difference;
+    const int joint_filter = joint_filter_of_[static_cast<std::size_t>(c)];
+    if (joint_filter >= 0) {
+      difference = joint_filters_[static_cast<std::size_t>(joint_filter)].state();
+    } else {
+      const int leg = legSlot(support_leg_, c) >= 0 ? support_leg_ : 1 - support_leg_;
+      difference = leg_filters_[static_cast<std::size_t>(leg)].state().template segment<3>(3 * legSlot(leg, c));
+    }
+    this->setEstimate(c, difference);
+  }
+}
+
 }  // namespace kickdyn
+
+// Compiled once where a program says so (as kick_engine.hpp does for the engine): with KICKDYN_EXTERN_CORE_DOUBLE or
+// _FLOAT a program takes these members from the instance library it links (src/precompiled_core.cpp,
+// tests/support/core_instance.cpp; docs/benchmarks.md, "Build and CI time").
+#ifdef KICKDYN_EXTERN_CORE_DOUBLE
+namespace kickdyn {
+extern template class JointMotionEstimator<double>;
+}  // namespace kickdyn
+#endif
+#ifdef KICKDYN_EXTERN_CORE_FLOAT
+namespace kickdyn {
+extern template class JointMotionEstimator<float>;
+}  // namespace kickdyn
+#endif

@@ -413,3 +413,17 @@ Model<Scalar>::Model(const RobotDescription& description, const std::string& roo
 }
 
 }  // namespace kickdyn
+
+// The constructor compiled once where a program says so (as kick_engine.hpp does for the engine): with
+// KICKDYN_EXTERN_CORE_DOUBLE or _FLOAT a program takes it from the instance library it links
+// (src/precompiled_core.cpp, tests/support/core_instance.cpp; docs/benchmarks.md, "Build and CI time").
+#ifdef KICKDYN_EXTERN_CORE_DOUBLE
+namespace kickdyn {
+extern template class Model<double>;
+}  // namespace kickdyn
+#endif
+#ifdef KICKDYN_EXTERN_CORE_FLOAT
+namespace kickdyn {
+extern template class Model<float>;
+}  // namespace kickdyn
+#endif
