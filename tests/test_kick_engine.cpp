@@ -15,6 +15,7 @@
 #include "kickdyn/robots/nao_feet.hpp"
 #include "kickdyn/robots/nao_kick_geometry.hpp"
 #include "support/outline_sampling.hpp"
+#include "support/test_subset.hpp"
 
 #include <array>
 #include <cmath>
@@ -170,6 +171,7 @@ TEST_CASE("kick engine: both balancers, both feet, a grid of balls and direction
   long refused = 0;
   for (const BalancerKind balancer : {BalancerKind::Preview, BalancerKind::Lqr}) {
     for (const KickFoot foot : {KickFoot::Right, KickFoot::Left}) {
+      if (foot == KickFoot::Left && kickdyn::test::subsetRun()) continue;  // the mirror image (support/test_subset.hpp)
       KickEngine<double> engine(configFor<double>(balancer, foot));
       for (const DirectionCase& direction : directionCases()) {
         int completed = 0;
@@ -251,6 +253,7 @@ double bruteForceClearance(const KickEngine<double>& engine) {
 
 TEST_CASE("kick engine: the kick foot never passes through the support foot", "[engine]") {
   for (const KickFoot foot : {KickFoot::Right, KickFoot::Left}) {
+    if (foot == KickFoot::Left && kickdyn::test::subsetRun()) continue;  // the mirror image (support/test_subset.hpp)
     CAPTURE(foot == KickFoot::Left ? "left" : "right");
     KickEngine<double> engine(configFor<double>(BalancerKind::Preview, foot));
     // With the default support-leg margin (85 mm) no 0° kick line comes near the support sole; with the former 6 cm
