@@ -87,7 +87,9 @@ TEMPLATE_TEST_CASE("kick construction: contact, reference points, knots", "[kick
   using Scalar = TestType;
   const auto geometry = kickdyn::nao::kickGeometry<Scalar>();
   const double tol = std::is_same<Scalar, float>::value ? 1e-5 : 1e-13;
-  for (const auto& [x, y, degrees] : {std::tuple{0.15, -0.12, -20.0}, std::tuple{0.15, -0.1, -10.0},
+  // (0.145, −0.12) at −20°: with the sole outline's front contour (4.5 mm behind B-Human's 2013 one there) the ball
+  // at x = 0.15 leaves no room to swing out within reach (BallOutOfReach); 5 mm closer is the same foot path.
+  for (const auto& [x, y, degrees] : {std::tuple{0.145, -0.12, -20.0}, std::tuple{0.15, -0.1, -10.0},
                                       std::tuple{0.15, -0.1, 0.0}, std::tuple{0.15, -0.1, 20.0},
                                       std::tuple{0.15, -0.08, 45.0}}) {
     KickFootTrajectory<Scalar> trajectory;
@@ -200,7 +202,7 @@ TEMPLATE_TEST_CASE("left kick is the mirror image of the right kick", "[kick]", 
   using Scalar = TestType;
   const auto geometry = kickdyn::nao::kickGeometry<Scalar>();
   for (const auto& [x, y, degrees, speed] : {std::tuple{0.15, -0.1, 0.0, 3.0}, std::tuple{0.15, -0.08, 30.0, 1.0},
-                                             std::tuple{0.15, -0.12, -20.0, 2.0}}) {
+                                             std::tuple{0.145, -0.12, -20.0, 2.0}}) {
     KickFootTrajectory<Scalar> right;
     KickFootTrajectory<Scalar> left;
     REQUIRE(right.build(geometry, request<Scalar>(x, y, degrees, 0.9, speed, KickFoot::Right)) == Status::Ok);
@@ -221,7 +223,7 @@ TEMPLATE_TEST_CASE("left kick is the mirror image of the right kick", "[kick]", 
 TEST_CASE("float build follows the double build", "[kick]") {
   const auto geometry = kickdyn::nao::kickGeometry<double>();
   for (const auto& [y, degrees, speed] : {std::tuple{-0.1, 0.0, 1.0}, std::tuple{-0.1, 0.0, 3.0},
-                                          std::tuple{-0.08, 30.0, 1.3}, std::tuple{-0.12, -20.0, 2.0}}) {
+                                          std::tuple{-0.08, 30.0, 1.3}, std::tuple{-0.115, -20.0, 2.0}}) {
     KickFootTrajectory<double> reference;
     KickFootTrajectory<float> single;
     REQUIRE(reference.build(geometry, request<double>(0.15, y, degrees, 0.9, speed)) == Status::Ok);

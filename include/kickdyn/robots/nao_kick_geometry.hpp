@@ -8,9 +8,14 @@
 /// - Aldebaran "H25 – Links": HipOffsetY 50 mm (hips 100 mm apart), ThighLength 100 mm, TibiaLength 102.9 mm,
 ///   FootHeight 45.19 mm (ankle to sole); B-Human robotDimensions.cfg uses the same numbers.
 /// - SPL rules (current ball since 2016): ball diameter 100 mm.
-/// - B-Human code release 2013, Config/footFrontContour.cfg: 11 measured points of the right foot's front edge,
-///   approximated by one cubic Bezier with vertical (here: x-parallel) end tangents and the inner control points
-///   by least squares. The fit below is kickdyn's own (tests/test_nao_kick_geometry.cpp recomputes it).
+/// - rightSoleFrontContour() (not yet the default; docs/simulation.md, "2026-12-15, 06:40–07:30 UTC") is the front
+///   of the sole outline of nao_feet.hpp (B-Human 2025 `soleShape`, front edge 99.4 mm; BH25 robotDimensions' soleToFrontEdgeLength 100 mm),
+///   so that the foot that meets the ball is the foot of the support polygon, the foot-clearance check and the
+///   simulated scene. B-Human code release 2013, Config/footFrontContour.cfg: 11 measured points of the right foot's
+///   front edge (the paper's contour, rightFootFrontContour()), the same shape 4–6 mm further forward (front at
+///   104.2 mm; docs/trajectory.md section 8). Both are approximated by one cubic Bezier with vertical (here:
+///   x-parallel) end tangents and the inner control points by least squares, as B-Human describes it; the fits are
+///   kickdyn's own (tests/test_nao_kick_geometry.cpp recomputes them).
 /// Numbers marked [D] are kickdyn's choices derived from those, not measured.
 #pragma once
 
@@ -20,7 +25,8 @@
 namespace kickdyn {
 namespace nao {
 
-/// The right foot's front contour in its sole frame [m]. Ends = first and last measured point; inner control
+/// The right foot's front contour as B-Human measured it in 2013 (the paper's), in its sole frame [m]; the
+/// default (kickGeometry()) of the engine and the trajectory. Ends = first and last measured point; inner control
 /// points share the ends' y (tangents parallel to x at both ends); their x by linear least squares at the
 /// parameters where the Bezier's y (which depends on t only) equals each measured y. Residual in x:
 /// RMS 1.185 mm, max 1.861 mm; orthogonal distance of the points to the curve: RMS 0.842 mm, max 1.692 mm.
@@ -29,6 +35,21 @@ CubicBezier<Scalar, 2> rightFootFrontContour() {
   Eigen::Matrix<Scalar, 2, 4> points;
   points << Scalar(0.064716), Scalar(0.13065574005936492), Scalar(0.11047238354017691), Scalar(0.053394),  //
       Scalar(0.038435), Scalar(0.038435), Scalar(-0.048199), Scalar(-0.048199);
+  return CubicBezier<Scalar, 2>(points);
+}
+
+/// The front of the right sole outline (soleOutline(Side::Right), nao_feet.hpp) as one cubic Bezier in its sole
+/// frame [m]: ends = the outline's inner extreme (57.70, 38.77) mm and outer extreme (49.91, −48.18) mm, where the
+/// outline runs parallel to x; the inner control points' x by linear least squares over the ten outline points
+/// from the one end to the other (the same method as rightFootFrontContour()). Residual in x: RMS 1.104 mm, max
+/// 2.050 mm; orthogonal distance of the points to the curve: RMS 0.685 mm, max 1.205 mm (the curve bulges up to
+/// 2.0 mm beyond the polygon's chords, as the rounded foot does beyond its polygon). The contact normal at 50°
+/// sits at (89.3, 29.0) mm, 3.0 mm from the outline's vertex (87.65, 31.48) mm.
+template <typename Scalar>
+CubicBezier<Scalar, 2> rightSoleFrontContour() {
+  Eigen::Matrix<Scalar, 2, 4> points;
+  points << Scalar(0.0577), Scalar(0.12538550479443568), Scalar(0.10802714475907122), Scalar(0.04991),  //
+      Scalar(0.03877), Scalar(0.03877), Scalar(-0.04818), Scalar(-0.04818);
   return CubicBezier<Scalar, 2>(points);
 }
 
