@@ -136,6 +136,9 @@ void BM_KickStart(benchmark::State& state) {
   }
   state.counters["kick_duration_s"] = engine.kickDuration();
   state.counters["contact_speed"] = engine.trajectory().contactSpeed();
+  state.counters["requested_speed"] = engine.requestedSpeed();
+  state.counters["planned_speed"] = engine.plannedSpeed();
+  state.counters["joint_rate_ratio"] = engine.jointRateRatio();  // ≤ 1: the re-timing's bound held
 }
 
 // 600 single-cycle repetitions ≈ two complete kicks of about 300 cycles each; median, p99 and max over them.

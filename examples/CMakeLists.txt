@@ -72,7 +72,9 @@ kickdyn_add_cli_test(cli_preview_control_bad_reference "cannot open reference fi
 # --- nao_kick (engine issue) ---
 kickdyn_add_example(nao_kick nao_kick.cpp LIBS kickdyn_precompiled_engine)
 # The default kick completes with either balancer and either foot; the JSON line has every key of the issue.
-set(nao_kick_json "{\"aborted\":false,\"balancer\":\"(preview|lqr)\",\"ball_contact_speed\":[0-9.e+-]+,\"cycles\":[0-9]+,\"duration_s\":[0-9.e+-]+,\"max_zmp_error_m\":[0-9.e+-]+,\"min_support_margin_m\":[0-9.e+-]+,\"status\":\"ok\"}\n")
+# The keys come out sorted (nlohmann::json); start()'s timing keys (joint_rates_within_limits, kick_duration_s,
+# planned_speed_mps, requested_speed_mps) fall between the issue's.
+set(nao_kick_json "{\"aborted\":false,\"balancer\":\"(preview|lqr)\",\"ball_contact_speed\":[0-9.e+-]+,\"cycles\":[0-9]+,\"duration_s\":[0-9.e+-]+,\"joint_rates_within_limits\":true,\"kick_duration_s\":[0-9.e+-]+,\"max_zmp_error_m\":[0-9.e+-]+,\"min_support_margin_m\":[0-9.e+-]+,\"planned_speed_mps\":[0-9.e+-]+,\"requested_speed_mps\":[0-9.e+-]+,\"status\":\"ok\"}\n")
 kickdyn_add_cli_test(cli_nao_kick_default "${nao_kick_json}csv-ok"
   sh -c "$<TARGET_FILE:nao_kick> --out nao_kick_default && test -s nao_kick_default/nao_kick.csv && echo csv-ok")
 kickdyn_add_cli_test(cli_nao_kick_lqr_left "${nao_kick_json}"

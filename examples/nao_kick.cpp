@@ -8,7 +8,10 @@
 // joint commands) and DIR/nao_kick_<other balancer>.csv (the same request with the other balancer, for Fig. 4);
 // when gnuplot is installed also DIR/zmp_tracking.png (x and y, chosen balancer), DIR/fig4_zmp_tracking_y.png (the
 // paper's Fig. 4: LQR left, preview right with the cart-table model's ZMP dashed) and DIR/kick_foot_path.png. Ends with one JSON line on stdout: status, balancer, cycles, duration_s, max_zmp_error_m,
-// min_support_margin_m, ball_contact_speed, aborted. Exit 0 when the kick ran (even if the engine aborted it: the
+// min_support_margin_m, ball_contact_speed, aborted, and the timing start() planned: requested_speed_mps (--speed,
+// after the steep profile's cap), planned_speed_mps (the v the curve was built for, lower where the joints at the
+// ball need it), kick_duration_s (the Kick phase, >= --duration) and joint_rates_within_limits (false when the
+// re-timing ran out of attempts with the predicted rates above joint_rate_scale of the limits). Exit 0 when the kick ran (even if the engine aborted it: the
 // JSON says so), 2 for a refused option or request. SI units, support-foot sole frame. On stderr, one line on the
 // timing start() chose: the Kick phase as kicked (start() may stretch the request's T to keep the joints within their
 // speeds), the curve's speed at the ball (lowered below --speed only where the joints at the ball need it) and the
@@ -116,6 +119,9 @@ int main(int argc, char** argv) {
   kickdyn::KickRunLog<double> log;
   kickdyn::KickRunLog<double> other_log;
   kickdyn::KickRunSummary<double> summary;
+  double requested_speed = 0;
+  double planned_speed = 0;
+  bool rates_within_limits = false;
   try {
     kickdyn::KickEngine<double> engine(config);
     const kickdyn::Status started = engine.start(request);
@@ -136,6 +142,9 @@ int main(int argc, char** argv) {
       }
       return refuse(std::string(kickdyn::statusName(started)), message);
     }
+    requested_speed = engine.requestedSpeed();
+    planned_speed = engine.plannedSpeed();
+    rates_within_limits = engine.jointRatesWithinLimits();
     summary = kickdyn::runKick(engine, 42U, &log);
     std::cerr << "nao_kick: kick phase " << summary.kick_duration << " s (T " << request.duration
               << " s requested), contact speed " << summary.demanded_contact_speed << " m/s"
@@ -171,7 +180,11 @@ int main(int argc, char** argv) {
               {"max_zmp_error_m", summary.max_zmp_error},
               {"min_support_margin_m", summary.min_support_margin},
               {"ball_contact_speed", summary.ball_contact_speed},
-              {"aborted", summary.aborted}};
+              {"aborted", summary.aborted},
+              {"requested_speed_mps", requested_speed},
+              {"planned_speed_mps", planned_speed},
+              {"kick_duration_s", summary.kick_duration},
+              {"joint_rates_within_limits", rates_within_limits}};
   std::cout << result.dump() << '\n';
   return 0;
 }

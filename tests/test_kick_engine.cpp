@@ -71,9 +71,20 @@ constexpr std::array<double, 2> kDefaultBall = {0.15, -0.09};
 // An 80° ball (right foot; mirrored): in front of the support foot's inner toe, see directionCases().
 constexpr std::array<double, 2> k80Ball = {0.16, -0.06};
 
+/// The curve's speed where it passes the ball, |B(t_c + h) − B(t_c − h)| / 2h: independent of the trajectory's
+/// derivative evaluation and of its own speed search (h = 1e-5 s: the O(h²) error is far below 1e-4 relative).
+double centralDifferenceContactSpeed(const kickdyn::KickFootTrajectory<double>& trajectory) {
+  const double h = 1e-5;
+  Eigen::Vector3d before, after, velocity, acceleration;
+  trajectory.evaluate(trajectory.contactTime() - h, before, velocity, acceleration);
+  trajectory.evaluate(trajectory.contactTime() + h, after, velocity, acceleration);
+  return (after - before).norm() / (2 * h);
+}
+
 bool cleanRefusal(Status status) {
   return status == Status::BallOutOfReach || status == Status::DirectionIntoSupportLeg ||
          status == Status::NoFeasibleSpeed || status == Status::Unreachable || status == Status::DurationTooShort ||
+         status == Status::DurationTooLong || status == Status::JointRatesExceeded ||
          status == Status::FeetCollide || status == Status::BallOverlapsFoot;
 }
 
@@ -106,9 +117,13 @@ void checkCompletedKick(const kickdyn::KickRunSummary<double>& summary, const Ki
   CHECK(engine.kickDuration() >= trajectory.requestedDuration() - 1e-12);
   CHECK(engine.kickDuration() <= config.max_kick_duration);
   CHECK(trajectory.contactSpeed() <= trajectory.requestedSpeed() * (1 + 1e-4));
+  // Every grid request asks for 1 m/s: requestedSpeed() keeps it (after the steep profile's cap).
+  const double requested = std::min(1.0, engine.steepKick() ? config.steep.max_speed : 1.0);
+  CHECK(engine.requestedSpeed() == Approx(requested).epsilon(1e-15));
+  CHECK(engine.plannedSpeed() <= requested);
+  CHECK(engine.speedCappedByJointRates() == (engine.plannedSpeed() < requested));
   if (!engine.speedCappedByJointRates() && !trajectory.speedReduced()) {
     // The request's v (after the steep profile's cap) is kicked.
-    const double requested = std::min(1.0, engine.steepKick() ? config.steep.max_speed : 1.0);
     CHECK(trajectory.contactSpeed() == Approx(requested).epsilon(1e-4));
   }
 }
@@ -431,15 +446,22 @@ TEST_CASE("kick engine: steep inward kicks use the steep profile, capped speed, 
     CHECK_FALSE(engine.steepDirection(KickRequest<double>::directionFromDegrees(-mirror * 50.0)));
     REQUIRE(engine.start(requestFor<double>(foot, kDefaultBall[0], kDefaultBall[1], 0.0)) == Status::Ok);
     CHECK_FALSE(engine.steepKick());
-    CHECK(engine.trajectory().requestedSpeed() <= 1.0);
+    // The request's v is kept (no profile cap); the curve passes the ball at the planned v (a central difference of
+    // its positions, not the trajectory's own contact search), which the re-timing may have lowered.
+    CHECK(engine.requestedSpeed() == 1.0);
+    CHECK(engine.plannedSpeed() <= engine.requestedSpeed());
+    CHECK(centralDifferenceContactSpeed(engine.trajectory()) == Approx(engine.plannedSpeed()).epsilon(1e-4));
     // A refused steep kick leaves the started kick's profile.
     CHECK(engine.start(requestFor<double>(foot, 0.15, -0.08, 50.0)) != Status::Ok);
     CHECK_FALSE(engine.steepKick());
     REQUIRE(engine.start(requestFor<double>(foot, 0.215, -0.06, 50.0)) == Status::Ok);
     CHECK(engine.steepKick());
-    // Capped by the profile, and maybe lowered further by start()'s re-timing for the joint rates.
-    CHECK(engine.trajectory().requestedSpeed() <= config.steep.max_speed);
-    CHECK(engine.trajectory().requestedSpeed() >= 0.8 * config.steep.max_speed);
+    // Requested: the request's 1 m/s capped by the profile; planned: maybe lowered further by start()'s re-timing
+    // for the joint rates; kicked: the curve's speed at the ball (central difference).
+    CHECK(engine.requestedSpeed() == config.steep.max_speed);
+    CHECK(engine.plannedSpeed() <= engine.requestedSpeed());
+    CHECK(engine.plannedSpeed() >= 0.8 * config.steep.max_speed);
+    CHECK(centralDifferenceContactSpeed(engine.trajectory()) == Approx(engine.plannedSpeed()).epsilon(1e-4));
     // The ZMP plan ends its shift at the steep profile's target.
     const auto shifted = engine.demandedZmp(static_cast<Eigen::Index>(std::lround(engine.shiftDuration() / engine.cycleTime())) + 1);
     CHECK(shifted.x() == Approx(config.steep.target_zmp_x).margin(1e-9));

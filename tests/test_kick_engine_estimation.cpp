@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 using kickdyn::BalancerKind;
 using kickdyn::JointEstimateKind;
@@ -44,6 +45,7 @@ struct RateRun {
   double peak_rate_ratio = 0;
   bool finite = true;
   bool within_limits = true;
+  double lifted_time = 0;  ///< last − first time the plant's kick foot is more than 1 mm from its resting pose [s]
 };
 
 RateRun runMeasuringRates(KickEngine<double>& engine, unsigned seed) {
@@ -53,7 +55,14 @@ RateRun runMeasuringRates(KickEngine<double>& engine, unsigned seed) {
   const auto& model = engine.model();
   const auto first_command = log.header.empty() ? std::size_t(0) : std::size_t(22);  // after the 22 named columns
   Eigen::VectorXd previous = engine.stance();
+  const auto truePlantFoot = [](const std::vector<double>& row) { return Eigen::Vector3d(row[16], row[17], row[18]); };
+  const Eigen::Vector3d resting = log.rows.empty() ? Eigen::Vector3d::Zero() : truePlantFoot(log.rows.front());
+  double first_lifted = -1;
   for (const auto& row : log.rows) {
+    if ((truePlantFoot(row) - resting).norm() > 0.001) {
+      first_lifted = first_lifted < 0 ? row[0] : first_lifted;
+      run.lifted_time = row[0] - first_lifted;
+    }
     Eigen::VectorXd command(model.numCoordinates());
     for (Eigen::Index i = 0; i < command.size(); ++i) command(i) = row[first_command + static_cast<std::size_t>(i)];
     run.finite = run.finite && command.allFinite();
@@ -83,6 +92,17 @@ TEST_CASE("start() re-times the kick so that the commanded joint rates stay with
     KickEngine<double> uncapped(paper_timing);
     REQUIRE(uncapped.start(defaultRequest(KickFoot::Right)) == Status::Ok);
     CHECK_FALSE(uncapped.speedCappedByJointRates());
+    // Not re-timed: start() says the rates are over (and kicks: refuse_joint_rate_overrun is off by default) ...
+    CHECK_FALSE(uncapped.jointRatesWithinLimits());
+    CHECK(uncapped.requestedSpeed() == 1.0);
+    CHECK(uncapped.plannedSpeed() == 1.0);
+    // ... or refuses the kick when asked to, the engine staying idle.
+    KickEngineConfig<double> refusing_config = paper_timing;
+    refusing_config.refuse_joint_rate_overrun = true;
+    KickEngine<double> refusing(refusing_config);
+    CHECK(refusing.start(defaultRequest(KickFoot::Right)) == Status::JointRatesExceeded);
+    CHECK(refusing.phase() == kickdyn::KickPhase::Idle);
+    CHECK(refusing.jointRateRatio() == Approx(uncapped.jointRateRatio()).epsilon(1e-12));
     CHECK(uncapped.kickDuration() == Approx(0.9).margin(1e-12));
     CHECK(uncapped.jointRatePeakSegment() == 2);  // the ball segment
     const RateRun fast = runMeasuringRates(uncapped, 3U);
@@ -100,13 +120,21 @@ TEST_CASE("start() re-times the kick so that the commanded joint rates stay with
     CHECK(engine.unretimedJointRateRatio() * defaults.joint_rate_scale ==
           Approx(uncapped.jointRateRatio()).epsilon(1e-9));
     CHECK(engine.jointRateRatio() <= 1.0);
-    // At the ball only v acts: the contact speed is lowered (reported), the other segments are slowed.
+    CHECK(engine.jointRatesWithinLimits());
+    // At the ball only v acts: the contact speed is lowered (reported), the other segments are slowed. The request's
+    // v stays requestedSpeed(); plannedSpeed() is the lowered one.
     CHECK(engine.speedCappedByJointRates());
-    CHECK(engine.trajectory().contactSpeed() < 0.7);
-    CHECK(engine.trajectory().contactSpeed() > 0.5);
+    CHECK(engine.requestedSpeed() == 1.0);
+    CHECK(engine.plannedSpeed() < 0.7);
+    CHECK(engine.plannedSpeed() > 0.5);
+    CHECK(engine.trajectory().contactSpeed() == Approx(engine.plannedSpeed()).epsilon(1e-4));
     CHECK(engine.kickDuration() > 0.95);
-    CHECK(engine.kickDuration() == Approx(engine.trajectory().duration()).margin(1e-12));
     CHECK(engine.trajectory().requestedDuration() == Approx(0.9).margin(1e-12));
+    // The same engine refusing overruns starts this kick: its re-timing succeeded.
+    KickEngineConfig<double> strict = defaults;
+    strict.refuse_joint_rate_overrun = true;
+    KickEngine<double> strict_engine(strict);
+    CHECK(strict_engine.start(defaultRequest(KickFoot::Right)) == Status::Ok);
     CHECK(engine.trajectory().segmentStretch()(2) == 1.0);
     WARN("default kick, " << (balancer == BalancerKind::Lqr ? "LQR" : "preview") << ": paper's timing "
                           << uncapped.jointRateRatio() << " v_max predicted at " << uncapped.jointRatePeakCoordinate()
@@ -119,8 +147,19 @@ TEST_CASE("start() re-times the kick so that the commanded joint rates stay with
     CHECK(run.summary.status == Status::Ok);
     CHECK(run.summary.rate_limited_cycles == 0);
     CHECK(run.peak_rate_ratio <= defaults.joint_rate_scale + 0.07);
-    CHECK(run.summary.demanded_contact_speed == Approx(engine.trajectory().contactSpeed()).epsilon(1e-12));
-    CHECK(run.summary.kick_duration == Approx(engine.kickDuration()).margin(1e-12));
+    // The plant's true kick foot: it passes the ball at the planned (lowered) speed, not the requested one (its
+    // backward difference over one cycle against the curve's speed: within kSpeedTolerance of the sampled demand and
+    // the demand within 10 % of the curve, tests/test_kick_engine.cpp) ...
+    CHECK(run.summary.contact);
+    CHECK(run.summary.ball_contact_speed == Approx(engine.plannedSpeed()).epsilon(0.1));
+    // ... and is off its rest pose for the re-timed curve's duration, not the request's T: from its first to its
+    // last cycle more than 1 mm away (the curve starts at rest, so a little less than the curve; within the Kick
+    // phase, which may add a set-down held at rest).
+    CHECK(run.lifted_time <= engine.kickDuration() + 1e-9);
+    CHECK(run.lifted_time >= engine.trajectory().duration() - 0.08);
+    CHECK(run.lifted_time > 0.9 + 0.02);
+    WARN("true foot: " << run.summary.ball_contact_speed << " m/s at the ball (planned " << engine.plannedSpeed()
+                       << "), lifted " << run.lifted_time << " s of the kick's " << engine.kickDuration() << " s");
   }
 }
 

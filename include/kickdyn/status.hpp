@@ -39,6 +39,9 @@ enum class Status {
   SensorRejected,
   Unreachable,
   BalanceLost,
+  // kick planning (appended: the values above stay)
+  DurationTooLong,       ///< segments stretched for the joint rates would make the kick outlast max_kick_duration
+  JointRatesExceeded,    ///< refused: the re-timed kick's predicted joint rates still exceed the allowed fraction
 };
 
 /// Stable snake_case name of a status, e.g. "ok", "ball_out_of_reach".
@@ -68,6 +71,8 @@ constexpr std::string_view statusName(Status status) noexcept {
     case Status::SensorRejected: return "sensor_rejected";
     case Status::Unreachable: return "unreachable";
     case Status::BalanceLost: return "balance_lost";
+    case Status::DurationTooLong: return "duration_too_long";
+    case Status::JointRatesExceeded: return "joint_rates_exceeded";
   }
   return "unknown";
 }

@@ -172,6 +172,10 @@ struct KickEngineConfig {
   /// commands of the run stay below 0.95 v_max on the test grid (measured, docs/engine.md), under the limiter below.
   Scalar joint_rate_scale = Scalar(0.9);
   int joint_rate_attempts = 8;           ///< ... at most this many rebuilds of the curve
+  /// When those rebuilds run out with the predicted rates still above joint_rate_scale · v_max: false (default)
+  /// starts the kick anyway (the least fast curve found; KickEngine::jointRatesWithinLimits() says so, the limiter
+  /// below holds the commands), true refuses it with Status::JointRatesExceeded (then e.g. retry with a longer T).
+  bool refuse_joint_rate_overrun = false;
   /// Safety net in every cycle: no command moves a joint faster than this fraction of its velocity limit (the
   /// abort blend included); telemetry.rate_limited_joints counts the joints held back. In (0, 100]; default 1: the
   /// motors cannot go faster, and the kicks start() re-timed stay below it (none of the test grid is held back).

@@ -74,16 +74,27 @@ class KickEngine {
 
   // ---- per-kick -------------------------------------------------------------------------------------------------
   /// Builds the kick-foot trajectory and the ZMP plan. The request's kick foot must be the engine's. Statuses: those
-  /// of KickFootTrajectory::build(), DurationTooShort/InvalidInput for a T beyond max_kick_duration or a foot that
-  /// does not fit, BallOverlapsFoot for a ball on a foot (ballClearance()); then nothing changes. A steep inward kick
+  /// of KickFootTrajectory::build(); InvalidInput for another foot, a T beyond max_kick_duration or a non-finite
+  /// ball; BallOverlapsFoot for a ball on a foot (ballClearance()); FeetCollide/Unreachable from the reach check;
+  /// JointRatesExceeded when config().refuse_joint_rate_overrun is set and the re-timed kick's predicted rates still
+  /// exceed joint_rate_scale · v_max (jointRatesWithinLimits()); then no kick starts. A steep inward kick
   /// (steepDirection()) is built with config().steep: its λ1, λ2, support-leg margin, target ZMP x and forward lean,
-  /// and v capped at steep.max_speed (trajectory().requestedSpeed() is at most that speed); one pointing at least
-  /// sole_roll.min_inward_angle inwards (80°) also lets the kick sole roll where the ankle roll binds (KickSoleRoll,
-  /// profile().sole_roll). Planning: KickReachSearch (kick_reach_search.hpp), which also re-times the curve for the
-  /// joints' velocity limits (joint_rate_scale): the request's duration T is then a lower bound, kickDuration() =
-  /// trajectory().duration() is what is kicked, and the contact speed may be lowered (speedCappedByJointRates()).
+  /// and v capped at steep.max_speed; one pointing at least sole_roll.min_inward_angle inwards (80°) also lets the
+  /// kick sole roll where the ankle roll binds (KickSoleRoll, profile().sole_roll). Planning: KickReachSearch
+  /// (kick_reach_search.hpp), which also re-times the curve for the joints' velocity limits (joint_rate_scale): the
+  /// request's duration T is then a lower bound, kickDuration() = trajectory().duration() is what is kicked, and the
+  /// contact speed may be lowered (requestedSpeed() → plannedSpeed(), speedCappedByJointRates()).
   /// The engine must be idle, done or aborted-and-settled.
   Status start(const KickRequest<Scalar>& request) noexcept;
+
+  /// The speeds of the last started kick [m/s] (0 before any). requestedSpeed(): the request's v, capped only by
+  /// the profile's max_speed (config().steep.max_speed for a steep kick, a cap the user configured). plannedSpeed():
+  /// the v the kicked curve was built for, requestedSpeed() or lower where the joints at the ball needed it
+  /// (= trajectory().requestedSpeed(): the speed the trajectory was asked for by start(), not the user's).
+  /// trajectory().contactSpeed(): the curve's speed at the ball, plannedSpeed() to 1e-4 unless the reach lowered it
+  /// further (trajectory().speedReduced()).
+  Scalar requestedSpeed() const noexcept { return requested_speed_; }
+  Scalar plannedSpeed() const noexcept { return planned_speed_; }
 
   /// The last started kick used config().steep (a steep inward kick; its v capped at steep.max_speed).
   bool steepKick() const noexcept { return profile_.steep; }
@@ -104,11 +115,14 @@ class KickEngine {
   Scalar reachFailureTime() const noexcept { return search_.failureTime(); }
   /// The started kick's largest predicted joint rate as a fraction of joint_rate_scale · v_max (≤ 1 when the
   /// re-timing succeeded), the coordinate where it occurs, the trajectory segment (0 … 4: Δ0 … Δ4, 2 = the ball
-  /// segment), and whether start() lowered the contact speed for it (trajectory().requestedSpeed() is then the lowered
-  /// speed the curve was rebuilt for, trajectory().contactSpeed() the speed kicked, at most that; the request's v is
-  /// not kept). unretimedJointRateRatio(): the same ratio of the curve
-  /// with the paper's timing for the request's T and v, before start() re-timed it.
+  /// segment), and whether start() lowered the contact speed for it (plannedSpeed() < requestedSpeed()).
+  /// unretimedJointRateRatio(): the same ratio of the curve with the paper's timing for the request's T and v,
+  /// before start() re-timed it. jointRatesWithinLimits(): jointRateRatio() ≤ 1; false when the re-timing's
+  /// joint_rate_attempts ran out first (the kick started anyway, its fastest commands held to command_rate_scale ·
+  /// v_max by the per-cycle limiter, unless refuse_joint_rate_overrun made start() refuse it; after that refusal
+  /// these describe the refused curve).
   Scalar jointRateRatio() const noexcept { return search_.jointRateRatio(); }
+  bool jointRatesWithinLimits() const noexcept { return search_.jointRateRatio() <= Scalar(1); }
   const std::string& jointRatePeakCoordinate() const noexcept { return model_.coordinateName(search_.jointRatePeak()); }
   int jointRatePeakSegment() const noexcept { return search_.jointRatePeakSegment(); }
   bool speedCappedByJointRates() const noexcept { return search_.speedCappedByJointRates(); }
@@ -622,6 +636,8 @@ class KickEngine {
   Vector2 abort_com_ = Vector2::Zero();
   bool foot_down_ = true;
   Scalar kick_duration_ = Scalar(0);
+  Scalar requested_speed_ = Scalar(0);  // the request's v after the profile's cap
+  Scalar planned_speed_ = Scalar(0);    // the v the curve was built for after the re-timing
   KickPhase phase_ = KickPhase::Idle;
   Status abort_status_ = Status::Ok;
   Eigen::Index cycle_ = 0;
@@ -741,11 +757,16 @@ Status KickEngine<Scalar>::start(const KickRequest<Scalar>& request) noexcept {
   profile_ = kickProfile(config_, request.direction);
   KickRequest<Scalar> kick = request;
   kick.speed = std::min(kick.speed, profile_.max_speed);
-  const Status status = search_.plan(reachContext(), kick, trajectory_);
+  Status status = search_.plan(reachContext(), kick, trajectory_);
+  if (status == Status::Ok && config_.refuse_joint_rate_overrun && !jointRatesWithinLimits()) {
+    status = Status::JointRatesExceeded;
+  }
   if (status != Status::Ok) {
     profile_ = previous;
     return status;
   }
+  requested_speed_ = kick.speed;
+  planned_speed_ = trajectory_.requestedSpeed();
   kick_duration_ = trajectory_.duration();
   buildPlan();
   resetToStance();

@@ -91,7 +91,8 @@ class KickReachSearch {
   using Stretch = typename KickFootTrajectory<Scalar>::Stretch;
 
   /// Builds `trajectory` for `request` so that its whole kick phase is reachable (buildReachable), then re-times it
-  /// while the predicted joint rates exceed joint_rate_scale of the limits (retimeForJointRates).
+  /// while the predicted joint rates exceed joint_rate_scale of the limits (retimeForJointRates). Ok also when the
+  /// attempts ran out with the rates still above (jointRateRatio() > 1: the caller decides).
   /// Statuses: the trajectory's, FeetCollide, Unreachable.
   Status plan(const Context& context, const KickRequest<Scalar>& request, KickFootTrajectory<Scalar>& trajectory) noexcept {
     const Status status = buildReachable(context, request, Stretch::Ones(), trajectory);
@@ -164,7 +165,7 @@ class KickReachSearch {
         return attempt == 0 ? status : Status::Unreachable;
       }
       if (!(trajectory.duration() <= config.max_kick_duration)) {
-        return Status::DurationTooShort;  // stretched beyond the ZMP plan (retimeForJointRates stops there)
+        return Status::DurationTooLong;  // stretched beyond the ZMP plan (retimeForJointRates falls back)
       }
       // The kick sole must not pass through the support sole while it is low (both outlines in the support frame,
       // the kick foot keeping the support foot's orientation).
