@@ -14,6 +14,7 @@
 #include "kickdyn/config.hpp"
 #include "kickdyn/engine/engine_config.hpp"
 #include "kickdyn/engine/kick_profile.hpp"
+#include "kickdyn/engine/support_polygon.hpp"
 #include "kickdyn/kick/foot_clearance.hpp"
 #include "kickdyn/kick/kick_foot_trajectory.hpp"
 #include "kickdyn/kinematics/com_ik.hpp"
@@ -26,7 +27,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
+#include <tuple>
+#include <utility>
 
 namespace kickdyn {
 
@@ -169,8 +173,7 @@ class KickReachSearch {
       }
       // The kick sole must not pass through the support sole while it is low (both outlines in the support frame,
       // the kick foot keeping the support foot's orientation).
-      foot_clearance_ = kickFootClearance(trajectory, kick_outline, support_outline, geometry.foot_clearance_height,
-                                          kClearanceSamples);
+      foot_clearance_ = footClearanceOf(trajectory, kick_outline, support_outline, geometry.foot_clearance_height);
       if (!(foot_clearance_.distance >= geometry.foot_clearance)) {
         return Status::FeetCollide;
       }
@@ -214,6 +217,61 @@ class KickReachSearch {
       shortenWindUp(config, trajectory, geometry);
     }
     return Status::Unreachable;
+  }
+
+  /// kickFootClearance (foot_clearance.hpp) at kClearanceSamples + 1 times, with the same result (the smallest
+  /// distance, at its first sample), but the exact outline distance (400 vertex–edge pairs) only where it can be the
+  /// minimum: the kick sole keeps the support sole's orientation, so at offset o the outlines are at least as far
+  /// apart as their hulls, i.e. as o from the Minkowski difference D = hull(support) ⊕ −hull(kick), bounded from
+  /// below by o's largest distance outside D's edge lines. The low samples are taken in the order of that bound
+  /// and the exact distance computed until the bound exceeds the smallest so far (o inside D: the hulls overlap, no
+  /// bound). D is built on the first call: the outlines are the engine's feet, the same on every call. The
+  /// exhaustive loop was ~85 % of start()'s instructions (docs/benchmarks.md, "start()").
+  template <typename Outline>
+  FootClearance<Scalar> footClearanceOf(const KickFootTrajectory<Scalar>& trajectory, const Outline& kick_outline,
+                                        const Outline& support_outline, Scalar low_height) noexcept {
+    if (!minkowski_ready_) {
+      std::array<Vector2, std::tuple_size<Outline>::value * std::tuple_size<Outline>::value> differences;
+      std::size_t k = 0;
+      for (const Vector2& b : support_outline) {
+        for (const Vector2& a : kick_outline) {
+          differences[k++] = b - a;
+        }
+      }
+      minkowski_ = MinkowskiPolygon::convexHull(differences);
+      minkowski_ready_ = true;
+    }
+    Vector3 position, velocity, acceleration;
+    auto sample = [&](int i) {
+      const Scalar t = trajectory.duration() * static_cast<Scalar>(i) / static_cast<Scalar>(kClearanceSamples);
+      trajectory.evaluate(t, position, velocity, acceleration);
+      return t;
+    };
+    std::size_t low = 0;
+    for (int i = 0; i <= kClearanceSamples; ++i) {
+      static_cast<void>(sample(i));
+      if (position.z() < low_height) {
+        const Scalar inside = minkowski_.signedDistance(position.template head<2>());
+        clearance_bounds_[low++] = {inside < Scalar(0) ? -inside : -std::numeric_limits<Scalar>::infinity(), i};
+      }
+    }
+    std::sort(clearance_bounds_.begin(), clearance_bounds_.begin() + static_cast<std::ptrdiff_t>(low));
+    FootClearance<Scalar> result;
+    int first = kClearanceSamples + 1;
+    // The bound and the exact distance are computed differently: a little slack for their rounding.
+    const Scalar slack = Scalar(1e-6);
+    for (std::size_t j = 0; j < low && !(clearance_bounds_[j].first > result.distance + slack); ++j) {
+      const int i = clearance_bounds_[j].second;
+      const Scalar t = sample(i);
+      const Scalar distance = signedPolygonDistance(kick_outline, Vector2(position.template head<2>()), support_outline);
+      if (distance < result.distance || (distance == result.distance && i < first)) {
+        result.distance = distance;
+        result.time = t;
+        result.position = position;
+        first = i;
+      }
+    }
+    return result;
   }
 
   /// KickSoleRoll's bounds for the sample whose IK `result` the workspace holds: no roll near the ball, at most
@@ -390,6 +448,11 @@ class KickReachSearch {
   /// C² spline's neighbouring segments change too), and a little room spares rebuilds.
   static constexpr Scalar kRetimeTarget = Scalar(0.97);
 
+  // Minkowski differences of two 20-point outlines: 400 points into the hull buffer (at most 40 corners kept).
+  using MinkowskiPolygon = SupportPolygon<Scalar, nao::sole_outline_size * nao::sole_outline_size + 1>;
+  MinkowskiPolygon minkowski_;
+  bool minkowski_ready_ = false;
+  std::array<std::pair<Scalar, int>, kClearanceSamples + 1> clearance_bounds_{};  // (bound, sample) of low samples
   VectorX predicted_;
   VectorX reach_q_;
   VectorX rate_q_, rate_previous_;
