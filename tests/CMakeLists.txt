@@ -80,7 +80,7 @@ target_link_libraries(kickdyn_test_engine PUBLIC kickdyn::kickdyn kickdyn_test_c
 target_include_directories(kickdyn_test_engine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(kickdyn_test_engine INTERFACE KICKDYN_EXTERN_ENGINE_DOUBLE KICKDYN_EXTERN_ENGINE_FLOAT)
 kickdyn_add_test(test_engine test_engine_allocation.cpp test_kinematics_allocation.cpp test_nao_leg_ik.cpp
-  test_com_ik.cpp test_kick_engine.cpp test_kick_engine_estimation.cpp LIBS kickdyn_test_engine)
+  test_com_ik.cpp test_kick_engine.cpp test_kick_engine_estimation.cpp test_kick_set_down.cpp LIBS kickdyn_test_engine)
 # --- simulation (closed loop in MuJoCo): label "sim" ---
 if(KICKDYN_HAS_SIM)
   kickdyn_add_test(test_sim test_sim.cpp LIBS kickdyn::sim kickdyn_precompiled_engine LABELS sim)

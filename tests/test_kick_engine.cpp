@@ -500,6 +500,7 @@ TEST_CASE("kick engine: an 80° kick rolls the kick sole only far from the ball,
     int rolled = 0;
     for (const auto& row : log.rows) {
       if (static_cast<int>(row[1]) != static_cast<int>(kickdyn::KickPhase::Kick)) continue;
+      if (row[0] >= engine.setDownStart()) continue;  // the curve only; the set-down: tests/test_kick_set_down.cpp
       Eigen::VectorXd q(model.numCoordinates());
       for (Eigen::Index i = 0; i < q.size(); ++i) q(i) = row[first_command + static_cast<std::size_t>(i)];
       REQUIRE(kickdyn::computeForwardKinematics(model, workspace, q) == Status::Ok);

@@ -103,7 +103,7 @@ TEST_CASE("start() re-times the kick so that the commanded joint rates stay with
     CHECK(refusing.start(defaultRequest(KickFoot::Right)) == Status::JointRatesExceeded);
     CHECK(refusing.phase() == kickdyn::KickPhase::Idle);
     CHECK(refusing.jointRateRatio() == Approx(uncapped.jointRateRatio()).epsilon(1e-12));
-    CHECK(uncapped.kickDuration() == Approx(0.9).margin(1e-12));
+    CHECK(uncapped.trajectory().duration() == Approx(0.9).margin(1e-12));  // kickDuration() adds the set-down
     CHECK(uncapped.jointRatePeakSegment() == 2);  // the ball segment
     const RateRun fast = runMeasuringRates(uncapped, 3U);
     CHECK(fast.summary.rate_limited_cycles == 0);

@@ -82,8 +82,8 @@ class KickEngine {
   /// and v capped at steep.max_speed; one pointing at least sole_roll.min_inward_angle inwards (80°) also lets the
   /// kick sole roll where the ankle roll binds (KickSoleRoll, profile().sole_roll). Planning: KickReachSearch
   /// (kick_reach_search.hpp), which also re-times the curve for the joints' velocity limits (joint_rate_scale): the
-  /// request's duration T is then a lower bound, kickDuration() = trajectory().duration() is what is kicked, and the
-  /// contact speed may be lowered (requestedSpeed() → plannedSpeed(), speedCappedByJointRates()).
+  /// request's duration T is then a lower bound, trajectory().duration() is what is kicked (kickDuration() adds the
+  /// set-down), and the contact speed may be lowered (requestedSpeed() → plannedSpeed(), speedCappedByJointRates()).
   /// The engine must be idle, done or aborted-and-settled.
   Status start(const KickRequest<Scalar>& request) noexcept;
 
@@ -188,9 +188,12 @@ class KickEngine {
   Eigen::Index kickLinkIndex() const noexcept { return kick_sole_link_; }
   Eigen::Index torsoLinkIndex() const noexcept { return torso_link_; }
   Scalar shiftDuration() const noexcept { return config_.shift_duration; }
-  /// The duration of the started kick's Kick phase, trajectory().duration() [s]: the request's T, or longer where
-  /// start() stretched segments to keep the joint rates within joint_rate_scale · v_max (T is a lower bound).
+  /// The duration of the started kick's Kick phase [s]: trajectory().duration() (the request's T, or longer where
+  /// start() stretched segments to keep the joint rates within joint_rate_scale · v_max: T is a lower bound) plus
+  /// the set-down, config().set_down_duration + set_down_hold (0 with the paper's end pose).
   Scalar kickDuration() const noexcept { return kick_duration_; }
+  /// When the set-down's vertical descent onto r5 begins, since start() [s]: shift + trajectory().duration().
+  Scalar setDownStart() const noexcept { return config_.shift_duration + trajectory_.duration(); }
   /// Shift + kick + return + settle [s].
   Scalar totalDuration() const noexcept {
     return config_.shift_duration + kick_duration_ + config_.return_duration + config_.settle_duration;
@@ -214,6 +217,10 @@ class KickEngine {
     else if (!positive(c.return_duration)) problem = "return_duration must be positive";
     else if (!(c.settle_duration >= Scalar(0))) problem = "settle_duration must be >= 0";
     else if (!positive(c.max_kick_duration) || c.max_kick_duration > Scalar(10)) problem = "max_kick_duration must be in (0, 10] s";
+    else if (!(c.set_down_height >= Scalar(0) && c.set_down_height <= Scalar(0.05))) problem = "set_down_height must be in [0, 0.05] m";
+    else if (!(c.set_down_duration >= Scalar(0) && c.set_down_duration <= Scalar(2))) problem = "set_down_duration must be in [0, 2] s";
+    else if (!(c.set_down_hold >= Scalar(0) && c.set_down_hold <= Scalar(2))) problem = "set_down_hold must be in [0, 2] s";
+    else if (c.set_down_height > Scalar(0) && !(c.set_down_duration > Scalar(0))) problem = "a set_down_height needs a positive set_down_duration";
     else if (!(c.kick_torso_pitch >= Scalar(0) && c.kick_torso_pitch <= Scalar(0.6))) problem = "kick_torso_pitch must be in [0, 0.6] rad";
     else if (!(c.kick_torso_roll >= Scalar(0) && c.kick_torso_roll <= Scalar(0.4))) problem = "kick_torso_roll must be in [0, 0.4] rad";
     else if (c.preview_steps < 1 || c.preview_steps > 1000) problem = "preview_steps must be in [1, 1000]";
@@ -355,6 +362,27 @@ class KickEngine {
   static Scalar blend(Scalar x) noexcept {
     return (Scalar(1) - std::cos(Scalar(EIGEN_PI) * x)) / Scalar(2);
   }
+  /// The kick foot's demand τ into the Kick phase: the curve (Wenk & Röfer 2014, Sect. 2), whose end r5 start()
+  /// raised by set_down_height, then the set-down that extends it: straight down onto the paper's r5 (the rest pose,
+  /// geometry_.end) with the quintic 10s³ − 15s⁴ + 6s⁵ (velocity and acceleration 0 at both ends), then held there.
+  /// The reach search and the joint-rate re-timing (kick_reach_search.hpp) sample the curve only: the descent runs
+  /// straight down from the raised r5 they checked to the rest pose, reachable wherever r5 is, and slow (peak speed
+  /// 1.875 · set_down_height / set_down_duration, 0.05 m/s with the defaults).
+  Vector3 kickFootDemand(Scalar tau) const noexcept {
+    Vector3 position, velocity, acceleration;
+    const Scalar curve = trajectory_.duration();
+    if (tau < curve || !(config_.set_down_duration + config_.set_down_hold > Scalar(0))) {
+      trajectory_.evaluate(tau, position, velocity, acceleration);
+      return position;
+    }
+    const Scalar s = config_.set_down_duration > Scalar(0)
+                         ? std::min(Scalar(1), (tau - curve) / config_.set_down_duration)
+                         : Scalar(1);
+    const Scalar descended = s * s * s * (Scalar(10) + s * (Scalar(-15) + Scalar(6) * s));
+    position = geometry_.end;
+    position.z() += (Scalar(1) - descended) * config_.set_down_height;
+    return position;
+  }
 
   void resetToStance() noexcept {
     for (Eigen::Index c = 0; c < ring_.cols(); ++c) {
@@ -484,11 +512,10 @@ class KickEngine {
     }
     telemetry_.demanded_com = com_demand;
 
-    // The kick foot: on its trajectory while kicking, at the start pose otherwise.
+    // The kick foot: on its trajectory and the set-down while kicking, at the start pose otherwise.
     Vector3 position = geometry_.start;
     if (phase_ == KickPhase::Kick) {
-      Vector3 velocity, acceleration;
-      trajectory_.evaluate(t - config_.shift_duration, position, velocity, acceleration);
+      position = kickFootDemand(t - config_.shift_duration);
     }
     telemetry_.demanded_kick_foot = position;
 
@@ -720,7 +747,8 @@ KickEngine<Scalar>::KickEngine(const KickEngineConfig<Scalar>& config)
 
   profile_ = kickProfile(config_, Vector2::UnitX().eval());
   const Eigen::Index plan_cycles =
-      cyclesOf(config.shift_duration + config.max_kick_duration + config.return_duration + config.settle_duration) +
+      cyclesOf(config.shift_duration + config.max_kick_duration + config.set_down_duration + config.set_down_hold +
+               config.return_duration + config.settle_duration) +
       2;
   plan_.setZero(2, plan_cycles);
   ring_.setZero(n, delay_ + 3);
@@ -755,6 +783,7 @@ Status KickEngine<Scalar>::start(const KickRequest<Scalar>& request) noexcept {
   // The kick's profile: the default, or that of a steep inward kick; restored if the kick is refused.
   const KickProfile<Scalar> previous = profile_;
   profile_ = kickProfile(config_, request.direction);
+  profile_.geometry.end.z() += config_.set_down_height;  // the set-down's top (kickFootDemand())
   KickRequest<Scalar> kick = request;
   kick.speed = std::min(kick.speed, profile_.max_speed);
   Status status = search_.plan(reachContext(), kick, trajectory_);
@@ -767,7 +796,7 @@ Status KickEngine<Scalar>::start(const KickRequest<Scalar>& request) noexcept {
   }
   requested_speed_ = kick.speed;
   planned_speed_ = trajectory_.requestedSpeed();
-  kick_duration_ = trajectory_.duration();
+  kick_duration_ = trajectory_.duration() + config_.set_down_duration + config_.set_down_hold;
   buildPlan();
   resetToStance();
   phase_ = KickPhase::ShiftZmp;
