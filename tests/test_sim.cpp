@@ -1,7 +1,8 @@
 // The MuJoCo component (label "sim"): the scene written from the NAO description is the engine's rigid-body model
 // (MuJoCo's own compiler and kinematics as the second algorithm: masses, COM, sole poses over random postures), the
 // robot stands in the kick stance, bad scene options are refused, and a closed-loop kick is deterministic and its
-// record consistent, left and right kicks mirror each other, and a slower straight preview kick stands. The whole
+// record consistent, left and right kicks mirror each other, a slower straight preview kick stands, and the engine's
+// set-down makes 50° and 80° kicks stand that fall with the paper's end pose. The whole
 // matrix of kicks is measured by tools/sim_matrix.sh and reported in docs/simulation.md.
 #include <catch2/catch.hpp>
 
@@ -19,6 +20,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -300,11 +302,15 @@ TEST_CASE("sim kick: a slower straight preview kick stands; the kick sole lands 
   // leg could not reach the 8-9.5 rad/s the engine commanded before c3b315a (no-load speed 6.4 rad/s); the re-timed
   // engine's kick stands with them too (docs/simulation.md, 04:55 UTC). Pinned to the paper's timing (no re-timing
   // for the motors' speeds, as before c3b315a): re-timed, the kick sole lands with its demand 4.98 mm up, at the
-  // touch height, so the early landing this case is about no longer happens.
+  // touch height, so the early landing this case is about no longer happens. And to the paper's end pose (no
+  // set-down): the engine's set-down lands the foot in its slow vertical descent, where every landing is early.
   kickdyn::sim::KickSimulationConfig config;
   config.nao_motors = false;
   config.engine.joint_rate_scale = 100.0;
   config.engine.command_rate_scale = 100.0;
+  config.engine.set_down_height = 0.0;
+  config.engine.set_down_duration = 0.0;
+  config.engine.set_down_hold = 0.0;
   config.engine.balancer = kickdyn::BalancerKind::Preview;
   config.request.kick_foot = config.engine.kick_foot = kickdyn::KickFoot::Right;
   config.request.ball = Eigen::Vector2d(0.15, -0.09);
@@ -341,15 +347,19 @@ TEST_CASE("sim kick: a slower straight preview kick stands; the kick sole lands 
   CHECK(judged_strictly.ball_distance_m == Approx(result.ball_distance_m).margin(1e-12));  // the physics is the same
 }
 
-TEST_CASE("sim kick: a 25° LQR kick stands with the ZMP-error weight 100 (the engine's default), not with 1e4", "[sim]") {
+TEST_CASE("sim kick: at the paper's timing a 25° LQR kick stands with the ZMP-error weight 100, not with 1e4", "[sim]") {
   // docs/simulation.md (2026-12-15, LQR): the LQR's reaction to the swing's ZMP excursion moves the COP onto the
   // support toe (0.4 mm outside at 1.45 s, estimated ZMP 77 mm) where the unbalanced preview-like motion keeps
   // 12 mm inside; a weaker error weight lets the kick stand. Not the command delay: 0-4 cycles give the same.
-  // At the paper's timing (no re-timing for the motors' speeds, the engine's defaults before c3b315a): re-timed,
-  // this kick stands at either weight (COP 5.3 mm inside at 1e4).
+  // At the paper's timing (no re-timing for the motors' speeds, the engine's defaults before c3b315a; no set-down,
+  // the paper's end pose): re-timed, this kick stands at either weight (COP 5.3 mm inside at 1e4). 100 is the
+  // engine's default weight (engineLqrParameters()), the timing here is not its default.
   kickdyn::sim::KickSimulationConfig config;
   config.engine.joint_rate_scale = 100.0;
   config.engine.command_rate_scale = 100.0;
+  config.engine.set_down_height = 0.0;
+  config.engine.set_down_duration = 0.0;
+  config.engine.set_down_hold = 0.0;
   config.engine.balancer = kickdyn::BalancerKind::Lqr;
   config.request.kick_foot = config.engine.kick_foot = kickdyn::KickFoot::Right;
   config.request.ball = Eigen::Vector2d(0.15, -0.08);
@@ -368,4 +378,39 @@ TEST_CASE("sim kick: a 25° LQR kick stands with the ZMP-error weight 100 (the e
   CHECK(weak.min_cop_margin_m > 0.003);  // [m] measured 5.9 mm
   CHECK(weak.ball_distance_m >= 0.3);
   CHECK(std::abs(weak.ball_direction_deg - 25.0) < 10.0);  // [deg] measured 19.2°
+}
+
+TEST_CASE("sim kick: the set-down lets the 50° and 80° kicks stand that fall with the paper's end pose", "[sim]") {
+  // docs/simulation.md (2026-12-15, "the set-down"): with the paper's curve the kick sole lands 4.5–6 mm early while
+  // still drawn back, on its toe corner, and the support foot rocks onto its toe (COP outside at the end of the Kick
+  // phase); set down from 8 mm above its rest pose, the same kicks stand (COP 5.6–6.1 mm / 16.5–17.0 mm inside).
+  for (const auto balancer : {kickdyn::BalancerKind::Preview, kickdyn::BalancerKind::Lqr}) {
+    for (const auto& [degrees, x] : {std::pair<double, double>{50.0, 0.215}, std::pair<double, double>{80.0, 0.165}}) {
+      kickdyn::sim::KickSimulationConfig config;  // the engine's defaults: the set-down on
+      config.engine.balancer = balancer;
+      config.request.kick_foot = config.engine.kick_foot = kickdyn::KickFoot::Right;
+      config.request.ball = Eigen::Vector2d(x, -0.06);
+      config.request.direction = kickdyn::KickRequest<double>::directionFromDegrees(degrees);
+      config.roll_time = 1.0;
+      REQUIRE(config.engine.set_down_height > 0.0);
+      const kickdyn::sim::KickSimulationResult set_down = kickdyn::sim::simulateKick(config);
+      kickdyn::sim::KickSimulationConfig paper = config;
+      paper.engine.set_down_height = 0.0;
+      paper.engine.set_down_duration = 0.0;
+      paper.engine.set_down_hold = 0.0;
+      const kickdyn::sim::KickSimulationResult without = kickdyn::sim::simulateKick(paper);
+      CAPTURE(balancer == kickdyn::BalancerKind::Lqr ? "lqr" : "preview", degrees, set_down.fall_reason,
+              set_down.fall_time, without.fall_reason, without.fall_time);
+      REQUIRE(set_down.started);
+      REQUIRE(without.started);
+      CHECK_FALSE(set_down.fell);
+      CHECK(set_down.min_cop_margin_m > 0.003);  // [m] measured 5.6–6.1 mm (50°), 16.5–17.0 mm (80°)
+      CHECK(set_down.ball_distance_m >= 0.3);
+      // The touchdown comes in the descent, after the ball, with the sole flat and nearly down.
+      CHECK(set_down.touchdown_time > 0.0);
+      CHECK(set_down.touchdown_demand_height_m < config.engine.set_down_height);
+      CHECK(without.fell);
+      CHECK(without.fall_reason == "cop_outside");
+    }
+  }
 }

@@ -5,7 +5,8 @@
 # the 0° kicks with the kick-foot motion time T = 1.2 and 1.3 s instead of the paper's 0.9 s (docs/simulation.md).
 # KICKDYN_SIM_ARGS: extra nao_kick_sim options for every run, e.g. "--motor effort" (the servo model before
 # 2026-12-15: URDF5 effort limits, no back-EMF) or "--gear-efficiency 1" or engine settings such as
-# "--lqr-error-weight 100". KICKDYN_SIM_ROBUSTNESS_KICK: the kick of the robustness set (default: the 0° kick,
+# "--lqr-error-weight 100" or "--set-down-height 0 --set-down-duration 0 --set-down-hold 0" (the paper's end pose,
+# the engine before its set-down, docs/simulation.md). KICKDYN_SIM_ROBUSTNESS_KICK: the kick of the robustness set (default: the 0° kick,
 # right foot, ball (0.15, -0.09)), e.g. "--direction 25 --ball 0.15,-0.08".
 set -euo pipefail
 sim=${1:?usage: sim_matrix.sh PATH/TO/nao_kick_sim [matrix|robustness|slow|all]}
