@@ -17,7 +17,8 @@ void* volatile escapedPointer = nullptr;
 
 TEST_CASE("status names are unique snake_case", "[config]") {
   std::set<std::string> names;
-  for (int i = 0; i <= static_cast<int>(Status::BalanceLost); ++i) {
+  constexpr int last = static_cast<int>(Status::JointRatesExceeded);
+  for (int i = 0; i <= last; ++i) {
     const std::string name(kickdyn::statusName(static_cast<Status>(i)));
     CHECK(name != "unknown");
     for (char c : name) {
@@ -25,7 +26,9 @@ TEST_CASE("status names are unique snake_case", "[config]") {
     }
     names.insert(name);
   }
-  CHECK(names.size() == static_cast<std::size_t>(Status::BalanceLost) + 1);
+  CHECK(names.size() == static_cast<std::size_t>(last) + 1);
+  // A status appended after the last one named here must be added to this test (its name would not be "unknown").
+  CHECK(kickdyn::statusName(static_cast<Status>(last + 1)) == "unknown");
   CHECK(kickdyn::statusName(Status::Ok) == "ok");
 }
 
