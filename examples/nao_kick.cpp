@@ -76,9 +76,10 @@ void plot(const std::string& dir, const std::string& balancer, const std::string
      << "'estimated', '' using 1:7 with lines title 'true (plant)'\nset ylabel 'y [m]'\n"
      << "plot '" << csv << "' using 1:4 with lines title 'demanded', '' using 1:6 with lines title "
      << "'estimated', '' using 1:8 with lines title 'true (plant)'\nunset multiplot\n"
-     // The paper's Fig. 4: ZMP tracking in y, LQR left, cart-table (preview) right with the model's ZMP dashed.
+     // The paper's Fig. 4: ZMP tracking in y, LQR left, cart-table (preview) right with the model's ZMP dashed
+     // (noenhanced: gnuplot would read the '&' as markup).
      << "set terminal pngcairo size 1200,450\nset output '" << dir << "/fig4_zmp_tracking_y.png'\n"
-     << "set multiplot layout 1,2 title 'ZMP tracking in y (Wenk & Roefer 2014, Fig. 4)'\n"
+     << "set multiplot layout 1,2 title 'ZMP tracking in y (Wenk & Roefer 2014, Fig. 4)' noenhanced\n"
      << "set xlabel 't [s]'\nset ylabel 'y [m]'\nset title 'LQR'\n"
      << "plot '" << lqr_csv << "' using 1:4 with lines lw 2 title 'demanded', '' using 1:6 with lines title "
      << "'estimated (inverse dynamics)'\nset title 'cart-table preview'\n"
