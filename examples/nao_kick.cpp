@@ -7,12 +7,13 @@
 // Writes DIR/nao_kick.csv (time series of demanded / estimated / true / cart-table ZMP, COM, kick-foot position,
 // joint commands) and DIR/nao_kick_<other balancer>.csv (the same request with the other balancer, for Fig. 4);
 // when gnuplot is installed also DIR/zmp_tracking.png (x and y, chosen balancer), DIR/fig4_zmp_tracking_y.png (the
-// paper's Fig. 4: LQR left, preview right with the cart-table model's ZMP dashed) and DIR/kick_foot_path.png. Ends with one JSON line on stdout: status, balancer, cycles, duration_s, max_zmp_error_m,
-// min_support_margin_m, ball_contact_speed, aborted, and the timing start() planned: requested_speed_mps (--speed,
-// after the steep profile's cap), planned_speed_mps (the v the curve was built for, lower where the joints at the
-// ball need it), kick_duration_s (the Kick phase, >= --duration) and joint_rates_within_limits (false when the
-// re-timing ran out of attempts with the predicted rates above joint_rate_scale of the limits). Exit 0 when the kick ran (even if the engine aborted it: the
-// JSON says so), 2 for a refused option or request. SI units, support-foot sole frame. On stderr, one line on the
+// paper's Fig. 4: LQR left, preview right with the cart-table model's ZMP dashed) and DIR/kick_foot_path.png.
+// Ends with one JSON line on stdout: status, balancer, cycles, duration_s, max_zmp_error_m, min_support_margin_m,
+// ball_contact_speed, aborted, and the timing start() planned: requested_speed_mps (--speed, after the steep
+// profile's cap), planned_speed_mps (the v the curve was built for, lower where the joints at the ball need it),
+// kick_duration_s (the Kick phase, >= --duration) and joint_rates_within_limits (false when the re-timing ran out of
+// attempts with the predicted rates above joint_rate_scale of the limits). Exit 0 when the kick ran (even if the
+// engine aborted it: the JSON says so), 2 for a refused option or request. SI units, support-foot sole frame. On stderr, one line on the
 // timing start() chose: the Kick phase as kicked (start() may stretch the request's T to keep the joints within their
 // speeds), the curve's speed at the ball (lowered below --speed only where the joints at the ball need it) and the
 // run's largest commanded joint rate as a fraction of the joints' velocity limits.

@@ -9,9 +9,9 @@
 ///   FootHeight 45.19 mm (ankle to sole); B-Human robotDimensions.cfg uses the same numbers.
 /// - SPL rules (current ball since 2016): ball diameter 100 mm.
 /// - rightSoleFrontContour() (not yet the default; docs/simulation.md, "2026-12-15, 06:40–07:30 UTC") is the front
-///   of the sole outline of nao_feet.hpp (B-Human 2025 `soleShape`, front edge 99.4 mm; BH25 robotDimensions' soleToFrontEdgeLength 100 mm),
-///   so that the foot that meets the ball is the foot of the support polygon, the foot-clearance check and the
-///   simulated scene. B-Human code release 2013, Config/footFrontContour.cfg: 11 measured points of the right foot's
+///   of the sole outline of nao_feet.hpp (B-Human 2025 `soleShape`, front edge 99.4 mm; BH25 robotDimensions'
+///   soleToFrontEdgeLength 100 mm), so that the foot that meets the ball is the foot of the support polygon, the
+///   foot-clearance check and the simulated scene. B-Human code release 2013, Config/footFrontContour.cfg: 11 measured points of the right foot's
 ///   front edge (the paper's contour, rightFootFrontContour()), the same shape 4–6 mm further forward (front at
 ///   104.2 mm; docs/trajectory.md section 8). Both are approximated by one cubic Bezier with vertical (here:
 ///   x-parallel) end tangents and the inner control points by least squares, as B-Human describes it; the fits are
