@@ -14,7 +14,7 @@
 // call among them, fell partly into the timed region; BM_KickCycleHarnessOnly measures that harness alone.
 // BM_KickStart/<direction>: one start() (trajectory, reach check, re-timing for the joint rates: each rebuild runs
 // the COM IK at every sample and every cycle of the curve), outside the cycle but at kick-request time on the robot;
-// 0 = the default 0° kick, 50 and 80 = the steep kicks at (0.215, −0.06) and (0.16, −0.06).
+// 0 = the default 0° kick, 50 and 80 = the steep kicks at (0.21, −0.06) and (0.16, −0.06).
 // Run: bench_kick_cycle --benchmark_report_aggregates_only=true
 #include "kickdyn/engine/kick_engine.hpp"
 #include "kickdyn/engine/simulated_plant.hpp"
@@ -129,7 +129,7 @@ void BM_KickStart(benchmark::State& state) {
   kickdyn::KickRequest<double> request;
   const auto degrees = static_cast<double>(state.range(0));
   request.ball = degrees > 60 ? Eigen::Vector2d(0.16, -0.06)
-                              : degrees > 30 ? Eigen::Vector2d(0.215, -0.06) : Eigen::Vector2d(0.15, -0.09);
+                              : degrees > 30 ? Eigen::Vector2d(0.21, -0.06) : Eigen::Vector2d(0.15, -0.09);
   request.direction = kickdyn::KickRequest<double>::directionFromDegrees(degrees);
   for (auto _ : state) {
     benchmark::DoNotOptimize(engine.start(request));

@@ -86,6 +86,14 @@ kickdyn_add_cli_test(cli_nao_kick_bad_ball "--ball must be X,Y.*exit=2"
 # A ball the kick leg cannot reach is refused with a status and exit 2.
 kickdyn_add_cli_test(cli_nao_kick_out_of_reach "\"status\":\"(ball_out_of_reach|unreachable|direction_into_support_leg)\".*exit=2"
   sh -c "$<TARGET_FILE:nao_kick> --ball 0.4,-0.1 2>/dev/null || echo exit=$?")
+# --foot-contour: B-Human's 2013 contour lies 4–6 mm ahead of the sole outline's front (the default), so a 50° ball
+# 5 mm further forward is reached with it and not with the default.
+kickdyn_add_cli_test(cli_nao_kick_contour_2013 "${nao_kick_json}"
+  sh -c "$<TARGET_FILE:nao_kick> --direction 50 --ball 0.215,-0.06 --foot-contour bhuman2013 --out nao_kick_contour_2013")
+kickdyn_add_cli_test(cli_nao_kick_contour_default_refuses "\"status\":\"unreachable\".*exit=2"
+  sh -c "$<TARGET_FILE:nao_kick> --direction 50 --ball 0.215,-0.06 2>/dev/null || echo exit=$?")
+kickdyn_add_cli_test(cli_nao_kick_bad_contour "exit=2"
+  sh -c "$<TARGET_FILE:nao_kick> --foot-contour round 2>&1 || echo exit=$?")
 # A ball on a resting foot is refused with its clearance and exit 2.
 kickdyn_add_cli_test(cli_nao_kick_ball_on_foot "\"message\":\"the ball's disc overlaps a resting foot's sole by [0-9.]+ mm.*\"status\":\"ball_overlaps_foot\".*exit=2"
   sh -c "$<TARGET_FILE:nao_kick> --ball 0.12,-0.09 2>/dev/null || echo exit=$?")

@@ -1,12 +1,13 @@
 /// @file kick_command_line.hpp
 /// The kick options nao_kick and nao_kick_sim share (--balancer, --foot, --ball, --direction, --duration, --speed,
-/// --robot, --out) and how they become the engine's configuration and the kick request. The ball and the direction
-/// are given for the right foot and mirrored (y, angle) for the left, so that one command line describes the same
-/// kick for either foot. SI units and degrees, support-foot sole frame.
+/// --robot, --foot-contour, --out) and how they become the engine's configuration and the kick request. The ball and
+/// the direction are given for the right foot and mirrored (y, angle) for the left, so that one command line
+/// describes the same kick for either foot. SI units and degrees, support-foot sole frame.
 #pragma once
 
 #include "kickdyn/engine/engine_config.hpp"
 #include "kickdyn/kick/kick_request.hpp"
+#include "kickdyn/robots/nao_kick_geometry.hpp"
 #include "cli_util.hpp"
 
 #include <CLI/CLI.hpp>
@@ -24,6 +25,7 @@ struct KickCommandLine {
   double duration = 0.9;
   double speed = 1.0;
   std::string robot = "nao-v5";
+  std::string foot_contour;  ///< empty: the engine's default
   std::string out;
 
   explicit KickCommandLine(std::string default_out) : out(std::move(default_out)) {}
@@ -36,6 +38,9 @@ struct KickCommandLine {
     app.add_option("--duration", duration, "kick-foot motion time T [s]");
     app.add_option("--speed", speed, "foot speed v at the ball [m/s]");
     app.add_option("--robot", robot, "nao-v5 or nao-v6")->check(CLI::IsMember({"nao-v5", "nao-v6"}));
+    app.add_option("--foot-contour", foot_contour,
+                   "the kick foot's contact contour: sole (the sole outline's front) or bhuman2013 (the paper's)")
+        ->check(CLI::IsMember({"sole", "bhuman2013"}));
     app.add_option("--out", out, "output directory");
   }
 
@@ -53,6 +58,11 @@ struct KickCommandLine {
     config.balancer = balancer == "lqr" ? kickdyn::BalancerKind::Lqr : kickdyn::BalancerKind::Preview;
     config.kick_foot = foot == "left" ? kickdyn::KickFoot::Left : kickdyn::KickFoot::Right;
     const double mirror = foot == "left" ? -1.0 : 1.0;
+    if (foot_contour == "sole") {
+      config.geometry.foot_contour = kickdyn::nao::rightSoleFrontContour<double>();
+    } else if (foot_contour == "bhuman2013") {
+      config.geometry.foot_contour = kickdyn::nao::rightFootFrontContour<double>();
+    }
     request.kick_foot = config.kick_foot;
     request.ball = Eigen::Vector2d(x, mirror * y);
     request.direction = kickdyn::KickRequest<double>::directionFromDegrees(mirror * direction);

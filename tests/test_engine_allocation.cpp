@@ -18,7 +18,7 @@ TEMPLATE_TEST_CASE("kick engine update() does not allocate", "[engine][allocatio
   // nao_kick's default ball; a steep 50° kick (the steep profile); an 80° kick (the sole rolling in the wind-up).
   // start() re-times each of them for the joints' velocity limits (several rebuilds of the curve), also inside the
   // scope.
-  const Kick kicks[3] = {{0.15, -0.09, 0.0}, {0.215, -0.06, 50.0}, {0.16, -0.06, 80.0}};
+  const Kick kicks[3] = {{0.15, -0.09, 0.0}, {0.21, -0.06, 50.0}, {0.16, -0.06, 80.0}};
   for (const kickdyn::BalancerKind balancer : {kickdyn::BalancerKind::Preview, kickdyn::BalancerKind::Lqr})
   for (const kickdyn::JointEstimateKind estimate :
        {kickdyn::JointEstimateKind::Kalman, kickdyn::JointEstimateKind::DelayedCommand})

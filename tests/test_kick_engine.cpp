@@ -153,25 +153,30 @@ struct DirectionCase {
 //   curve (seed 7, > kSpeedTolerance), (0.17, −0.08) keeps the LQR's true ZMP 6.3 mm inside.
 // - 50° inward: the engine's steep-kick profile (KickEngineConfig::steep: the strike at the support foot's toe, the
 //   COM 2 cm further forward, λ1 = 0.05, λ2 = 0, v capped at 0.5 m/s). Of x 0.20–0.225, y −0.065 to −0.05 in 5 mm
-//   steps, (0.205, −0.06), (0.215, −0.06), (0.205, −0.055), (0.215, −0.055) and (0.20, −0.055) start and complete;
-//   (0.20, −0.055), (0.205, −0.055) and (0.205, −0.06) pass the ball 4.8–10.3 % slower than the curve (seed 7,
-//   > kSpeedTolerance). Beside the support foot ((0.15, −0.08)) the ball segment does not fit between the support
-//   sole and the kick ankle's roll limit (Unreachable).
+//   steps, (0.205, −0.06), (0.215, −0.06), (0.205, −0.055), (0.215, −0.055) and (0.20, −0.055) started and
+//   completed with B-Human's 2013 front contour; (0.20, −0.055), (0.205, −0.055) and (0.205, −0.06) passed the ball
+//   4.8–10.3 % slower than the curve (seed 7, > kSpeedTolerance). With the sole outline's contour (the engine's
+//   since 2026-12-15; its 50° contact point 5.2 mm further back, test_nao_kick_geometry.cpp) and the set-down, of
+//   x 0.195–0.21 in 5 mm steps (0.195, −0.055), (0.20, −0.055), (0.20, −0.06), (0.21, −0.055) and (0.21, −0.06)
+//   start (nao_kick); the grid takes (0.21, −0.06) and (0.20, −0.06): at (0.21, −0.055) the demand passes the ball
+//   10.6 % slower than the curve. Beside the support foot ((0.15, −0.08)) the ball segment does not fit between the
+//   support sole and the kick ankle's roll limit (Unreachable).
 // - 80° inward: the steep profile plus KickSoleRoll (the kick sole rolls where the kick ankle's roll limit binds,
 //   far from the ball; the strike circle 0.2 m). The contact point faces +y (C_foot = (0.076, 0.038) m), so the
 //   ball lies in front of the kick foot's inner toe and of the gap between the feet, the foot origin at
 //   y ≈ −0.0975 m beside the support sole while it swings in. Of x 0.155–0.20, y −0.065 to −0.05 m (5 mm / 2.5 mm
 //   steps) eight balls complete with every property below for both balancers; the grid takes the four with the
 //   LQR's true ZMP ≥ 5 mm inside; the others pass the ball > 3 % off the curve's speed on the plant's 10 ms samples
-//   or keep the LQR's ZMP < 4 mm inside. Further out (y ≤ −0.065) the sole would roll near the ball or more
-//   than max_roll (Unreachable, RAnkleRoll); further in, the follow-through hits the support foot (FeetCollide) or
-//   the ball segment its margin (DirectionIntoSupportLeg).
+//   or keep the LQR's ZMP < 4 mm inside. With the sole outline's contour (0.165, −0.06) ends its re-timing with
+//   the joint rates at 1.25 of the limits (the limiter engages), so the grid takes (0.165, −0.0575). Further out
+//   (y ≤ −0.065) the sole would roll near the ball or more than max_roll (Unreachable, RAnkleRoll); further in, the
+//   follow-through hits the support foot (FeetCollide) or the ball segment its margin (DirectionIntoSupportLeg).
 const std::vector<DirectionCase>& directionCases() {
   static const std::vector<DirectionCase> cases = {
       {0.0, {{0.15, -0.09}, {0.16, -0.10}, {0.15, -0.10}, {0.16, -0.09}}, 4},
       {25.0, {{0.15, -0.08}, {0.155, -0.08}, {0.165, -0.08}, {0.17, -0.08}}, 4},
-      {50.0, {{0.215, -0.06}, {0.215, -0.055}, {0.15, -0.08}}, 2},
-      {80.0, {{0.155, -0.06}, {0.16, -0.06}, {0.165, -0.06}, {0.16, -0.0575}}, 4},
+      {50.0, {{0.21, -0.06}, {0.20, -0.06}, {0.15, -0.08}}, 2},
+      {80.0, {{0.155, -0.06}, {0.16, -0.06}, {0.165, -0.0575}, {0.16, -0.0575}}, 4},
   };
   return cases;
 }
@@ -290,7 +295,7 @@ TEST_CASE("kick engine: the kick foot never passes through the support foot", "[
     CHECK(engine.footClearance().distance <= brute + 1e-9);
     CHECK(engine.footClearance().distance >= brute - 0.0005 - 1e-9);
     // A steep (50°) kick, whose follow-through and return pass the support foot's toe.
-    REQUIRE(engine.start(requestFor<double>(foot, 0.215, -0.06, 50.0)) == Status::Ok);
+    REQUIRE(engine.start(requestFor<double>(foot, 0.21, -0.06, 50.0)) == Status::Ok);
     const double steep_brute = bruteForceClearance(engine);
     CHECK(steep_brute >= 0.005 - 0.0005);
     CHECK(engine.footClearance().distance >= 0.005);
@@ -454,7 +459,7 @@ TEST_CASE("kick engine: steep inward kicks use the steep profile, capped speed, 
     // A refused steep kick leaves the started kick's profile.
     CHECK(engine.start(requestFor<double>(foot, 0.15, -0.08, 50.0)) != Status::Ok);
     CHECK_FALSE(engine.steepKick());
-    REQUIRE(engine.start(requestFor<double>(foot, 0.215, -0.06, 50.0)) == Status::Ok);
+    REQUIRE(engine.start(requestFor<double>(foot, 0.21, -0.06, 50.0)) == Status::Ok);
     CHECK(engine.steepKick());
     // Requested: the request's 1 m/s capped by the profile; planned: maybe lowered further by start()'s re-timing
     // for the joint rates; kicked: the curve's speed at the ball (central difference).
@@ -468,7 +473,7 @@ TEST_CASE("kick engine: steep inward kicks use the steep profile, capped speed, 
     // Without the profile the same ball is refused.
     config.steep.enabled = false;
     KickEngine<double> flat(config);
-    CHECK(flat.start(requestFor<double>(foot, 0.215, -0.06, 50.0)) != Status::Ok);
+    CHECK(flat.start(requestFor<double>(foot, 0.21, -0.06, 50.0)) != Status::Ok);
     CHECK_FALSE(flat.steepKick());
   }
 }

@@ -1,6 +1,6 @@
 // The NAO front contours are least-squares Bezier fits, recomputed here and compared with the numbers in their
-// header: rightSoleFrontContour of the front of the sole outline (nao_feet.hpp, B-Human 2025), the
-// paper's and the default (rightFootFrontContour) of the 11 measured points of B-Human's code release 2013
+// header: the engine's (rightSoleFrontContour) of the front of the sole outline (nao_feet.hpp, B-Human 2025), the
+// paper's and the trajectory's (rightFootFrontContour) of the 11 measured points of B-Human's code release 2013
 // (Config/footFrontContour.cfg, right foot, mm). Also: the default geometry validates, and mirrors cleanly.
 #include "kickdyn/robots/nao_feet.hpp"
 #include "kickdyn/robots/nao_kick_geometry.hpp"
@@ -76,7 +76,7 @@ double largestDistance(const kickdyn::CubicBezier<double, 2>& contour, const std
 }
 }  // namespace
 
-TEST_CASE("NAO sole-outline front contour is the front of the sole outline", "[nao][kick]") {
+TEST_CASE("NAO engine's front contour is the front of the sole outline", "[nao][kick]") {
   // The right sole's front from its inner extreme (largest y) round the toe to its outer extreme: the left
   // outline's points 1..10 (counter-clockwise from the inner side), mirrored.
   const auto left = kickdyn::nao::soleOutline<double>(kickdyn::nao::Side::Left);
@@ -113,6 +113,10 @@ TEST_CASE("NAO sole-outline front contour is the front of the sole outline", "[n
   REQUIRE(kickdyn::foremostContactParameter(contour, d, t) == kickdyn::Status::Ok);
   CHECK((contour.position(t) * 1e3 - Eigen::Vector2d(87.65, 31.48)).norm() == Approx(2.98).margin(0.01));
   CHECK(std::abs(contour.velocity(t).normalized().dot(d)) < 1e-12);
+  // The engine's geometry takes this contour; the trajectory's (the paper's) keeps B-Human's 2013 one.
+  CHECK(kickdyn::nao::engineKickGeometry<double>().foot_contour.controlPoints() == contour.controlPoints());
+  CHECK(kickdyn::nao::kickGeometry<double>().foot_contour.controlPoints() ==
+        kickdyn::nao::rightFootFrontContour<double>().controlPoints());
 }
 
 TEST_CASE("NAO 2013 front contour is the documented least-squares fit", "[nao][kick]") {

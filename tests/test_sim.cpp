@@ -16,6 +16,7 @@
 #include "kickdyn/sim/nao_motors.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -383,13 +384,15 @@ TEST_CASE("sim kick: at the paper's timing a 25° LQR kick stands with the ZMP-e
 TEST_CASE("sim kick: the set-down lets the 50° and 80° kicks stand that fall with the paper's end pose", "[sim]") {
   // docs/simulation.md (2026-12-15, "the set-down"): with the paper's curve the kick sole lands 4.5–6 mm early while
   // still drawn back, on its toe corner, and the support foot rocks onto its toe (COP outside at the end of the Kick
-  // phase); set down from 8 mm above its rest pose, the same kicks stand (COP 5.6–6.1 mm / 16.5–17.0 mm inside).
+  // phase); set down from 8 mm above its rest pose, the same kicks stand (COP 7.1–8.0 mm / 13.9–14.6 mm inside;
+  // the engine's sole-outline contour, 2026-12-15).
+  using Kick = std::pair<double, std::array<double, 2>>;  // direction [deg], ball [m]
   for (const auto balancer : {kickdyn::BalancerKind::Preview, kickdyn::BalancerKind::Lqr}) {
-    for (const auto& [degrees, x] : {std::pair<double, double>{50.0, 0.215}, std::pair<double, double>{80.0, 0.165}}) {
+    for (const auto& [degrees, ball] : {Kick{50.0, {0.21, -0.06}}, Kick{80.0, {0.165, -0.0575}}}) {
       kickdyn::sim::KickSimulationConfig config;  // the engine's defaults: the set-down on
       config.engine.balancer = balancer;
       config.request.kick_foot = config.engine.kick_foot = kickdyn::KickFoot::Right;
-      config.request.ball = Eigen::Vector2d(x, -0.06);
+      config.request.ball = Eigen::Vector2d(ball[0], ball[1]);
       config.request.direction = kickdyn::KickRequest<double>::directionFromDegrees(degrees);
       config.roll_time = 1.0;
       REQUIRE(config.engine.set_down_height > 0.0);
@@ -404,7 +407,7 @@ TEST_CASE("sim kick: the set-down lets the 50° and 80° kicks stand that fall w
       REQUIRE(set_down.started);
       REQUIRE(without.started);
       CHECK_FALSE(set_down.fell);
-      CHECK(set_down.min_cop_margin_m > 0.003);  // [m] measured 5.6–6.1 mm (50°), 16.5–17.0 mm (80°)
+      CHECK(set_down.min_cop_margin_m > 0.003);  // [m] measured 7.1–8.0 mm (50°), 13.9–14.6 mm (80°)
       CHECK(set_down.ball_distance_m >= 0.3);
       // The touchdown comes in the descent, after the ball, with the sole flat and nearly down.
       CHECK(set_down.touchdown_time > 0.0);

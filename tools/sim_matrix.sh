@@ -33,8 +33,8 @@ balls_for() {
   case $1 in
     0) echo "0.15,-0.09 0.16,-0.10 0.15,-0.10" ;;
     25) echo "0.15,-0.08 0.155,-0.08 0.165,-0.08" ;;
-    50) echo "${KICKDYN_SIM_BALLS_50:-0.215,-0.06 0.215,-0.055}" ;;
-    80) echo "${KICKDYN_SIM_BALLS_80:-0.155,-0.06 0.16,-0.06 0.165,-0.06}" ;;
+    50) echo "${KICKDYN_SIM_BALLS_50:-0.21,-0.06 0.20,-0.06}" ;;
+    80) echo "${KICKDYN_SIM_BALLS_80:-0.155,-0.06 0.16,-0.06 0.165,-0.0575}" ;;
   esac
 }
 if [[ $what == matrix || $what == all ]]; then

@@ -1,21 +1,22 @@
 /// @file nao_kick_geometry.hpp
 /// Default kick geometry of the NAO H25 (V4/V5/V6 leg dimensions are identical) for a right-foot kick in a typical
 /// one-leg kick stance; the left foot is its mirror (KickGeometry::mirrored()). kickGeometry() follows the paper's
-/// choices (the trajectory's default); engineKickGeometry() is the kick engine's, with a wider support-leg margin
-/// and a shorter ball segment for the engine's foot-collision and joint-limit checks.
+/// choices (the trajectory's default); engineKickGeometry() is the kick engine's, with a wider support-leg margin,
+/// a shorter ball segment for the engine's foot-collision and joint-limit checks and the sole outline's front as
+/// the contact contour.
 ///
 /// Frame: the support (left) foot's sole frame, x forward, y left, z up, SI units. Sources (see docs/trajectory.md):
 /// - Aldebaran "H25 – Links": HipOffsetY 50 mm (hips 100 mm apart), ThighLength 100 mm, TibiaLength 102.9 mm,
 ///   FootHeight 45.19 mm (ankle to sole); B-Human robotDimensions.cfg uses the same numbers.
 /// - SPL rules (current ball since 2016): ball diameter 100 mm.
-/// - rightSoleFrontContour() (not yet the default; docs/simulation.md, "2026-12-15, 06:40–07:30 UTC") is the front
-///   of the sole outline of nao_feet.hpp (B-Human 2025 `soleShape`, front edge 99.4 mm; BH25 robotDimensions'
+/// - The engine's contact contour (rightSoleFrontContour(), engineKickGeometry()'s since 2026-12-15) is the front of
+///   the sole outline of nao_feet.hpp (B-Human 2025 `soleShape`, front edge 99.4 mm; BH25 robotDimensions'
 ///   soleToFrontEdgeLength 100 mm), so that the foot that meets the ball is the foot of the support polygon, the
-///   foot-clearance check and the simulated scene. B-Human code release 2013, Config/footFrontContour.cfg: 11 measured points of the right foot's
-///   front edge (the paper's contour, rightFootFrontContour()), the same shape 4–6 mm further forward (front at
-///   104.2 mm; docs/trajectory.md section 8). Both are approximated by one cubic Bezier with vertical (here:
-///   x-parallel) end tangents and the inner control points by least squares, as B-Human describes it; the fits are
-///   kickdyn's own (tests/test_nao_kick_geometry.cpp recomputes them).
+///   foot-clearance check and the simulated scene. B-Human code release 2013, Config/footFrontContour.cfg: 11
+///   measured points of the right foot's front edge (the paper's contour, rightFootFrontContour()), the same shape
+///   4–6 mm further forward (front at 104.2 mm; docs/trajectory.md section 8). Both are approximated by one cubic
+///   Bezier with vertical (here: x-parallel) end tangents and the inner control points by least squares, as B-Human
+///   describes it; the fits are kickdyn's own (tests/test_nao_kick_geometry.cpp recomputes them).
 /// Numbers marked [D] are kickdyn's choices derived from those, not measured.
 #pragma once
 
@@ -26,10 +27,11 @@ namespace kickdyn {
 namespace nao {
 
 /// The right foot's front contour as B-Human measured it in 2013 (the paper's), in its sole frame [m]; the
-/// default (kickGeometry()) of the engine and the trajectory. Ends = first and last measured point; inner control
-/// points share the ends' y (tangents parallel to x at both ends); their x by linear least squares at the
-/// parameters where the Bezier's y (which depends on t only) equals each measured y. Residual in x:
-/// RMS 1.185 mm, max 1.861 mm; orthogonal distance of the points to the curve: RMS 0.842 mm, max 1.692 mm.
+/// trajectory's default (kickGeometry()); the engine's is rightSoleFrontContour() since 2026-12-15 (4–6 mm further
+/// back). Ends = first and last measured point; inner control points share the ends' y (tangents parallel to x at
+/// both ends); their x by linear least squares at the parameters where the Bezier's y (which depends on t only)
+/// equals each measured y. Residual in x: RMS 1.185 mm, max 1.861 mm; orthogonal distance of the points to the
+/// curve: RMS 0.842 mm, max 1.692 mm.
 template <typename Scalar>
 CubicBezier<Scalar, 2> rightFootFrontContour() {
   Eigen::Matrix<Scalar, 2, 4> points;
@@ -100,7 +102,8 @@ KickGeometry<Scalar> kickGeometry() {
 }
 
 /// The geometry KickEngine uses by default (KickEngineConfig::geometry): kickGeometry() with the two numbers that
-/// let inward kicks pass the engine's foot-collision and joint-limit checks (docs/engine.md, "Directions").
+/// let inward kicks pass the engine's foot-collision and joint-limit checks (docs/engine.md, "Directions") and the
+/// sole outline's front as the contact contour.
 template <typename Scalar>
 KickGeometry<Scalar> engineKickGeometry() {
   KickGeometry<Scalar> geometry = kickGeometry<Scalar>();
@@ -109,6 +112,10 @@ KickGeometry<Scalar> engineKickGeometry() {
   // beside each other with 2.5 mm left for the spline's swing past s1/s2 (an inward kick's follow-through); with
   // 6 cm the follow-through of every inward kick ran through the support sole.
   geometry.support_leg_margin = Scalar(0.085);
+  // [D] The sole outline's front, not the paper's 2013 contour: the ball meets the foot of the support polygon and
+  // of the foot-clearance check (in MuJoCo the mean 50° / 80° direction error −14.8° / −5.2° → −9.9° / +2.6°,
+  // docs/simulation.md, "the sole outline's front as the contact contour").
+  geometry.foot_contour = rightSoleFrontContour<Scalar>();
   // [D] λ2 = 0.02 m: b puts the contact point on the ball's centre, so the foot touches the ball at λ = −0.05 m and
   // the ball (≈ 1.3 v after the impact, kick_strength.hpp) leaves it at once; 7 cm at v past the touch are ample.
   // Wenk & Röfer's "a little more than one ball diameter" (0.11 m for this ball) runs an inward kick's ball segment

@@ -47,10 +47,11 @@ struct KickSimulationConfig {
   /// The servos as the NAO's DC motors (nao_motors.hpp: stall torque × scene.gear_efficiency, back-EMF damping),
   /// replacing scene.motors; false: scene.motors as given (empty: URDF5 effort limits, no back-EMF).
   bool nao_motors = true;
-  /// The ball's prism of each foot also spans the engine's front contour (KickGeometry::foot_contour, B-Human's
-  /// 2013 measured front edge, up to 4.8 mm ahead of the 2025 sole outline): the foot as the engine's contact model
-  /// sees it. false (default): the sole outline alone, the foot of the support polygon and of the engine's ball
-  /// check (with the contour a ball at x = 0.15 m overlaps the resting kick foot by ~3.5 mm).
+  /// The ball's prism of each foot also spans B-Human's 2013 measured front edge (nao::rightFootFrontContour(), the
+  /// paper's contact contour, up to 4.8 mm ahead of the 2025 sole outline): the foot as an engine configured with
+  /// that contour sees it. false (default): the sole outline alone, the foot of the support polygon, of the
+  /// engine's ball check and (nao::rightSoleFrontContour(), the default) of its contact model (with the 2013 contour
+  /// a ball at x = 0.15 m overlaps the resting kick foot by ~3.5 mm).
   bool ball_meets_front_contour = false;
   int command_delay_cycles = 3;          ///< [cycles] command → servo target (the robot's, NAO_FACTS: ≈30 ms)
   double settle_time = 0.3;              ///< [s] stance held before start()
