@@ -1,7 +1,8 @@
 // KickEngine::update() allocates nothing, with either balancer, through every phase, for float and double, also
 // with rejected sensor values and on the abort path, with the Kalman estimate and the delayed command, and with
 // the per-cycle rate limit engaging (command_rate_scale 0.05); start() neither, for a 0°, a 50° and an 80° kick
-// (their re-timing for the joints' velocity limits included). The commands stay finite in every cycle.
+// (their re-timing for the joints' velocity limits included), nor when it refuses a kick whose joint rates stay
+// over the limits (refuse_joint_rate_overrun). The commands stay finite in every cycle.
 #include "support/no_allocation.hpp"
 
 #include <catch2/catch.hpp>
@@ -58,4 +59,46 @@ TEMPLATE_TEST_CASE("kick engine update() does not allocate", "[engine][allocatio
     CHECK(violations == 0);
     CHECK(finite);
   }
+}
+
+TEMPLATE_TEST_CASE("kick engine start() refusing a joint-rate overrun does not allocate", "[engine][allocation]", float,
+                   double) {
+  // refuse_joint_rate_overrun: an 80° kick whose re-timing ends with the predicted joint rates at ≈ 1.25 of the
+  // limits (test_kick_engine.cpp, the 80° grid) is refused, the engine stays idle and keeps standing, and the next
+  // request (the 80° grid's ball beside it) starts: all inside the scope.
+  using Scalar = TestType;
+  kickdyn::KickEngineConfig<Scalar> config;
+  config.refuse_joint_rate_overrun = true;
+  kickdyn::KickEngine<Scalar> engine(config);
+  kickdyn::SensorInput<Scalar> input = engine.makeSensorInput();
+  kickdyn::JointCommands<Scalar> commands = engine.makeCommands();
+  kickdyn::KickRequest<Scalar> overrun;
+  overrun.ball << Scalar(0.165), Scalar(-0.06);
+  overrun.direction = kickdyn::KickRequest<Scalar>::directionFromDegrees(Scalar(80));
+  kickdyn::KickRequest<Scalar> within = overrun;
+  within.ball.y() = Scalar(-0.0575);
+  kickdyn::Status refused = kickdyn::Status::Ok;
+  kickdyn::Status started = kickdyn::Status::InvalidInput;
+  kickdyn::KickPhase after_refusal = kickdyn::KickPhase::Done;
+  bool within_limits = true;
+  std::size_t violations = 0;
+  {
+    kickdyn::test::NoAllocationScope scope;
+    refused = engine.start(overrun);
+    after_refusal = engine.phase();
+    within_limits = engine.jointRatesWithinLimits();
+    for (int k = 0; k < 10; ++k) {
+      input.joint_angles = commands.angles;
+      static_cast<void>(engine.update(input, commands));
+    }
+    started = engine.start(within);
+    violations = scope.violations();
+  }
+  CHECK(refused == kickdyn::Status::JointRatesExceeded);
+  CHECK(after_refusal == kickdyn::KickPhase::Idle);
+  CHECK_FALSE(within_limits);
+  CHECK(engine.jointRateRatio() <= Scalar(1));
+  CHECK(started == kickdyn::Status::Ok);
+  CHECK(violations == 0);
+  CHECK(commands.angles.allFinite());
 }
