@@ -6,6 +6,7 @@
 
 #include "support/approx.hpp"
 #include "support/central_difference.hpp"
+#include "support/test_subset.hpp"
 
 #include <random>
 #include <vector>
@@ -107,7 +108,9 @@ TEMPLATE_TEST_CASE("tangent search finds every t with C'(t).d = 0 (brute force)"
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double tol = std::is_same<Scalar, float>::value ? 2e-3 : 1e-9;
   int with_two = 0;
-  for (int trial = 0; trial < 300; ++trial) {
+  // The sanitizer run takes the first 150 curves (support/test_subset.hpp): all 300 cost it about 11 s per scalar.
+  const int trials = kickdyn::test::subsetRun() ? 150 : 300;
+  for (int trial = 0; trial < trials; ++trial) {
     Eigen::Matrix<Scalar, 2, 4> p;
     for (int k = 0; k < 8; ++k) {
       p(k % 2, k / 2) = static_cast<Scalar>(unit(random));

@@ -10,6 +10,7 @@
 
 #include "support/approx.hpp"
 #include "support/outline_sampling.hpp"
+#include "support/test_subset.hpp"
 
 #include <array>
 #include <cmath>
@@ -180,7 +181,9 @@ TEMPLATE_TEST_CASE("speed search: reachable after reduction, and v' is the large
 TEST_CASE("exact farthest point equals dense sampling on random splines", "[kick]") {
   std::mt19937 random(11);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int trial = 0; trial < 1000; ++trial) {
+  // The sanitizer run takes the first 250 splines (support/test_subset.hpp): all 1000 cost it about 30 s.
+  const int trials = kickdyn::test::subsetRun() ? 250 : 1000;
+  for (int trial = 0; trial < trials; ++trial) {
     Eigen::Matrix<double, 6, 1> times;
     Eigen::Matrix<double, 3, 6> points;
     double t = 0;

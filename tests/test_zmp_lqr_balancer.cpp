@@ -4,6 +4,7 @@
 #include "kickdyn/control/zmp_lqr_balancer.hpp"
 #include "support/approx.hpp"
 #include "support/lqr_reference.hpp"
+#include "support/test_subset.hpp"
 
 #include <limits>
 #include <random>
@@ -149,7 +150,8 @@ TEST_CASE("a short horizon can destabilise the loop (the errata's warning)", "[b
 }
 
 TEST_CASE("balancer drives the ZMP error of a linearised robot to zero", "[balancer]") {
-  for (const Derivatives& d : cartTableLikeDerivatives(10, 99)) {
+  // The sanitizer run takes 3 of the 10 robots (support/test_subset.hpp): all 10 cost it about 20 s.
+  for (const Derivatives& d : cartTableLikeDerivatives(kickdyn::test::subsetRun() ? 3 : 10, 99)) {
     kickdyn::ZmpLqrBalancer<double> balancer(kickdyn::ZmpLqrBalancerParameters<double>{});
     const Eigen::Vector2d demanded(0.03, -0.003);
     Eigen::Vector2d zmp = demanded + Eigen::Vector2d(0.015, -0.01);

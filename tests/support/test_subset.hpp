@@ -3,6 +3,9 @@
 /// sole-distance sampling 15–20× slower than in Release (about 3 minutes of the CI's sanitizer run for the two
 /// heaviest cases), so ctest's `sanitize` preset sets KICKDYN_TEST_SUBSET=1 (CMakePresets.json) and those cases run
 /// one kick foot there; the other is the mirror image, and every other build (the README's, the NAO ones) runs both.
+/// The random-sample cases next in line take a leading part of their samples there (the same code paths, fewer
+/// inputs): the spline farthest-point search (250 of 1000 splines), the Bezier tangent search (150 of 300 curves) and
+/// the LQR balancer's convergence (3 of 10 robots).
 #pragma once
 
 #include <cstdlib>
