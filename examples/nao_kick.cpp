@@ -4,8 +4,9 @@
 //   nao_kick [--balancer lqr|preview] [--foot left|right] [--ball X,Y] [--direction DEG] [--duration S]
 //            [--speed MPS] [--robot nao-v5|nao-v6] [--foot-contour sole|bhuman2013] [--out DIR]
 //
-// --foot-contour: the kick foot's contact contour (KickGeometry::foot_contour): the sole outline's front (the default,
-// nao::rightSoleFrontContour()) or B-Human's 2013 measured front edge (the paper's, nao::rightFootFrontContour()).
+// --foot-contour: the kick foot's contact contour (KickGeometry::foot_contour): the sole outline's front (the
+// default, nao::rightSoleFrontContour()) or B-Human's 2013 measured front edge (the paper's,
+// nao::rightFootFrontContour()).
 // Writes DIR/nao_kick.csv (time series of demanded / estimated / true / cart-table ZMP, COM, kick-foot position,
 // joint commands) and DIR/nao_kick_<other balancer>.csv (the same request with the other balancer, for Fig. 4);
 // when gnuplot is installed also DIR/zmp_tracking.png (x and y, chosen balancer), DIR/fig4_zmp_tracking_y.png (the

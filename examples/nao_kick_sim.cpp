@@ -138,7 +138,8 @@ int main(int argc, char** argv) {
   app.add_option("--set-down-hold", engine.set_down_hold,
                  "the kick foot held at rest, ZMP still in the support sole, before the ZMP returns [s]");
   app.add_flag("--ball-front-contour", config.ball_meets_front_contour,
-               "the ball also meets B-Human's 2013 front contour (--foot-contour bhuman2013's), not only the sole outline");
+               "the ball also meets B-Human's 2013 front contour (--foot-contour bhuman2013's), not only the sole "
+               "outline");
   app.add_option("--ball-hull-subdivisions", config.scene.ball_hull_subdivisions,
                  "points per sole-outline edge of the ball's foot prism (1: the polygon)");
   bool no_early_touchdown = false;

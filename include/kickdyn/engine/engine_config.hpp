@@ -131,7 +131,7 @@ struct KickEngineConfig {
   BalancerKind balancer = BalancerKind::Preview;
   KickFoot kick_foot = KickFoot::Right;      ///< the other foot supports; fixed per engine
   /// Right-foot description, mirrored for the left foot (nao::engineKickGeometry(): 85 mm support-leg margin,
-  /// λ2 = 0.02 m).
+  /// λ2 = 0.02 m, the sole outline's front as the contact contour).
   KickGeometry<Scalar> geometry = nao::engineKickGeometry<Scalar>();
   /// Target ZMP in the support sole for a LEFT support foot [m] (Wenk, BH13: (30, −3) mm); mirrored in y.
   Vector2 target_zmp = Vector2(Scalar(0.030), Scalar(-0.003));
