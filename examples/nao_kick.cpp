@@ -16,10 +16,10 @@
 // profile's cap), planned_speed_mps (the v the curve was built for, lower where the joints at the ball need it),
 // kick_duration_s (the Kick phase, >= --duration) and joint_rates_within_limits (false when the re-timing ran out of
 // attempts with the predicted rates above joint_rate_scale of the limits). Exit 0 when the kick ran (even if the
-// engine aborted it: the JSON says so), 2 for a refused option or request. SI units, support-foot sole frame. On stderr, one line on the
-// timing start() chose: the Kick phase as kicked (start() may stretch the request's T to keep the joints within their
-// speeds), the curve's speed at the ball (lowered below --speed only where the joints at the ball need it) and the
-// run's largest commanded joint rate as a fraction of the joints' velocity limits.
+// engine aborted it: the JSON says so), 2 for a refused option or request. SI units, support-foot sole frame. On
+// stderr, one line on the timing start() chose: the Kick phase as kicked (start() may stretch the request's T to
+// keep the joints within their speeds), the curve's speed at the ball (lowered below --speed only where the joints
+// at the ball need it) and the run's largest commanded joint rate as a fraction of the joints' velocity limits.
 
 #include "kickdyn/engine/kick_engine.hpp"
 #include "kickdyn/engine/kick_run.hpp"

@@ -148,9 +148,7 @@ TEST_CASE("kick set-down: set-down 0 is the paper's end pose and timing", "[engi
   // The paper's timing (no re-timing for the joints' speeds), so that the curve's duration is the request's T.
   Config paper = setDownConfig(kickdyn::BalancerKind::Preview, kickdyn::KickFoot::Right);
   paper.joint_rate_scale = 100.0;
-  paper.set_down_height = 0.0;
-  paper.set_down_duration = 0.0;
-  paper.set_down_hold = 0.0;
+  paper.usePaperEndPose();
   Config extended = paper;
   const Config defaults;
   extended.set_down_height = defaults.set_down_height;
@@ -194,8 +192,7 @@ TEST_CASE("kick set-down: bad set-down parameters are refused", "[engine]") {
   config.set_down_hold = -0.1;
   CHECK_THROWS_AS(Engine(config), std::invalid_argument);
   config = Config();
-  config.set_down_height = 0.0;
-  config.set_down_duration = 0.0;
+  config.usePaperEndPose();
   config.set_down_hold = 0.2;  // a hold alone is allowed
   CHECK_NOTHROW(Engine(config));
 }

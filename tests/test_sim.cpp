@@ -309,9 +309,7 @@ TEST_CASE("sim kick: a slower straight preview kick stands; the kick sole lands 
   config.nao_motors = false;
   config.engine.joint_rate_scale = 100.0;
   config.engine.command_rate_scale = 100.0;
-  config.engine.set_down_height = 0.0;
-  config.engine.set_down_duration = 0.0;
-  config.engine.set_down_hold = 0.0;
+  config.engine.usePaperEndPose();
   config.engine.balancer = kickdyn::BalancerKind::Preview;
   config.request.kick_foot = config.engine.kick_foot = kickdyn::KickFoot::Right;
   config.request.ball = Eigen::Vector2d(0.15, -0.09);
@@ -358,9 +356,7 @@ TEST_CASE("sim kick: at the paper's timing a 25° LQR kick stands with the ZMP-e
   kickdyn::sim::KickSimulationConfig config;
   config.engine.joint_rate_scale = 100.0;
   config.engine.command_rate_scale = 100.0;
-  config.engine.set_down_height = 0.0;
-  config.engine.set_down_duration = 0.0;
-  config.engine.set_down_hold = 0.0;
+  config.engine.usePaperEndPose();
   config.engine.balancer = kickdyn::BalancerKind::Lqr;
   config.request.kick_foot = config.engine.kick_foot = kickdyn::KickFoot::Right;
   config.request.ball = Eigen::Vector2d(0.15, -0.08);
@@ -398,9 +394,7 @@ TEST_CASE("sim kick: the set-down lets the 50° and 80° kicks stand that fall w
       REQUIRE(config.engine.set_down_height > 0.0);
       const kickdyn::sim::KickSimulationResult set_down = kickdyn::sim::simulateKick(config);
       kickdyn::sim::KickSimulationConfig paper = config;
-      paper.engine.set_down_height = 0.0;
-      paper.engine.set_down_duration = 0.0;
-      paper.engine.set_down_hold = 0.0;
+      paper.engine.usePaperEndPose();
       const kickdyn::sim::KickSimulationResult without = kickdyn::sim::simulateKick(paper);
       CAPTURE(balancer == kickdyn::BalancerKind::Lqr ? "lqr" : "preview", degrees, set_down.fall_reason,
               set_down.fall_time, without.fall_reason, without.fall_time);

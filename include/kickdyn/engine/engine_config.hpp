@@ -145,7 +145,8 @@ struct KickEngineConfig {
   /// within the Kick phase (the ZMP held in the support sole, the torso leaned), before the ZMP moves back. Why: in
   /// MuJoCo the paper's curve puts the sole on the floor 4.5–6 mm early (the robot leans ~2° forward of its
   /// command) while the foot is still drawn back, on its toe corner, and the 50°/80° kicks fall 60–80 ms later
-  /// (docs/simulation.md, "The set-down"). All three 0: the paper's curve and timing exactly. [m], [s], [s]
+  /// (docs/simulation.md, "The set-down"). All three 0 (usePaperEndPose()): the paper's curve and timing exactly.
+  /// [m], [s], [s]
   /// Defaults measured in MuJoCo (docs/simulation.md, "The set-down"): 8 mm, 0.3 s, 0.1 s. The raised r5 reshapes
   /// the whole interpolating curve: with 10 mm start() refuses the 25° kick of test_kick_engine's grid at (0.17,
   /// −0.08), with 15 mm also the 0° kick at T = 1.3 s, ball (0.15, −0.10) (RKneePitch at its limit); with a 0.15 s
@@ -153,6 +154,8 @@ struct KickEngineConfig {
   Scalar set_down_height = Scalar(0.008);
   Scalar set_down_duration = Scalar(0.3);
   Scalar set_down_hold = Scalar(0.1);
+  /// No set-down: the paper's end pose r5 and timing (set_down_height, _duration and _hold all 0).
+  void usePaperEndPose() noexcept { set_down_height = set_down_duration = set_down_hold = Scalar(0); }
   /// Forward lean of the torso while the kick foot is up [rad], blended in while the ZMP shifts and out while it
   /// returns: the NAO's hip pitch reaches only 0.484 rad (27.7°) behind an upright torso, too little for the
   /// wind-up behind the support foot; a lean of φ adds φ to that range (kickdyn's choice, docs/engine.md).
