@@ -12,13 +12,15 @@
 //                [--return-duration S] [--return-cap-fraction F] [--joint-rate-scale K] [--command-rate-scale K]
 //                [--ball-front-contour] [--ball-hull-subdivisions N]
 //                [--set-down-height M] [--set-down-duration S] [--set-down-hold S] [--foot-contour sole|bhuman2013]
+//                [--ik-kick-heading]
 //
 // The engine options set KickEngineConfig fields (engine_config.hpp; unset: the engine's defaults): the LQR's
 // weights and horizon (lqr.*), target_zmp (for a left support sole, mirrored like --ball), steep.target_zmp_x (50°
 // and 80° kicks), shift_duration, return_duration, geometry.return_cap_fraction (the kick foot's return to its start
 // pose: at most this fraction of T), joint_rate_scale, command_rate_scale, set_down_height, set_down_duration,
 // set_down_hold (the kick foot set down from above onto its rest pose; all three 0: the paper's end pose and
-// timing), geometry.foot_contour (--foot-contour, as in nao_kick). The scene options:
+// timing), geometry.foot_contour (--foot-contour, as in nao_kick), ik_kick_heading_task (--ik-kick-heading: the COM
+// IK holds the kick sole's heading, the torso's yaw left free; docs/simulation.md). The scene options:
 // KickSimulationConfig::ball_meets_front_contour, SceneOptions::ball_hull_subdivisions.
 //
 // Writes DIR/nao_kick_sim.csv (per motion cycle: phase, torso tilt, COP, the engine's estimated and demanded ZMP,
@@ -137,6 +139,9 @@ int main(int argc, char** argv) {
   app.add_option("--set-down-duration", engine.set_down_duration, "the set-down's vertical descent [s]");
   app.add_option("--set-down-hold", engine.set_down_hold,
                  "the kick foot held at rest, ZMP still in the support sole, before the ZMP returns [s]");
+  app.add_flag("--ik-kick-heading", engine.ik_kick_heading_task,
+               "the COM IK holds the kick sole's heading instead of the torso's yaw (the coupled HipYawPitch serves "
+               "the kick foot)");
   app.add_flag("--ball-front-contour", config.ball_meets_front_contour,
                "the ball also meets B-Human's 2013 front contour (--foot-contour bhuman2013's), not only the sole "
                "outline");

@@ -187,6 +187,53 @@ TEMPLATE_TEST_CASE("COM IK keeps the kick foot on a tilted, turned torso demand"
   CHECK(result.kick_heading_error > TestType(0.01));
 }
 
+TEMPLATE_TEST_CASE("COM IK with the kick heading as task: the kick sole's full pose, the torso's yaw left free",
+                   "[kinematics][com_ik]", float, double) {
+  for (Side support : {Side::Left, Side::Right}) {
+    Stance<TestType> stance(support);
+    ComIkSettings<TestType> settings;
+    settings.kick_heading_task = true;
+    ComIk<TestType> solver(stance.description, stance.model, settings);
+    ComIk<TestType> without_task(stance.description, stance.model);
+    using Vector3 = Eigen::Matrix<TestType, 3, 1>;
+    const TestType side = support == Side::Left ? TestType(1) : TestType(-1);
+    // A turned, tilted torso (as in the case above), and a kick sole turned by 0.05 rad under an upright torso:
+    // without the task the kick sole's heading is off by 0.30 rad and by the whole 0.05 rad. The COM is 15 mm
+    // towards the kick foot, where the kick leg keeps its ankle roll with the hips turned.
+    for (int demand_case = 0; demand_case < 2; ++demand_case) {
+      ComIkDemand<TestType> demand = stance.demand(TestType(0.01), -side * TestType(0.015));
+      if (demand_case == 0) {
+        demand.sole_R_torso = (Eigen::AngleAxis<TestType>(side * TestType(0.1), Vector3::UnitZ()) *
+                               Eigen::AngleAxis<TestType>(TestType(0.05), Vector3::UnitY()))
+                                  .toRotationMatrix();
+      } else {
+        demand.sole_X_kick_sole.rotation =
+            Eigen::AngleAxis<TestType>(side * TestType(0.05), Vector3::UnitZ()).toRotationMatrix();
+      }
+      VectorX<TestType> q = stance.q;
+      ComIkResult<TestType> result;
+      REQUIRE(without_task.solve(stance.model, stance.workspace, demand, q, result) == Status::Ok);
+      CHECK(result.kick_heading_error > TestType(0.04));
+      q = stance.q;
+      REQUIRE(solver.solve(stance.model, stance.workspace, demand, q, result) == Status::Ok);
+      CHECK(result.kick_heading_error <= 10 * positionTolerance<TestType>());
+      CHECK(result.iterations <= 8);  // Newton on the exact Jacobian, the heading row included
+      // Independent forward kinematics: COM, the kick sole's whole pose, the torso's tilt; its yaw is what the
+      // coupled HipYawPitch leaves (the remaining rotation is about the vertical only).
+      kickdyn::Workspace<TestType> check(stance.model);
+      REQUIRE(kickdyn::computeForwardKinematics(stance.model, check, q) == Status::Ok);
+      CHECK_THAT(kickdyn::centerOfMass(stance.model, check), IsApprox(demand.com, positionTolerance<TestType>()));
+      const auto kick = kickdyn::linkPose(stance.model, check, stance.kick_sole);
+      CHECK_THAT(kick.translation, IsApprox(demand.sole_X_kick_sole.translation, positionTolerance<TestType>()));
+      CHECK_THAT(kick.rotation, IsApprox(demand.sole_X_kick_sole.rotation, 10 * positionTolerance<TestType>()));
+      const auto torso = kickdyn::linkPose(stance.model, check, stance.torso);
+      const Eigen::Matrix<TestType, 3, 3> remaining = demand.sole_R_torso * torso.rotation.transpose();
+      CHECK_THAT(remaining.col(2).eval(), IsApprox(Vector3::UnitZ().eval(), 10 * positionTolerance<TestType>()));
+      CHECK(std::abs(std::atan2(remaining(1, 0), remaining(0, 0))) > TestType(0.01));
+    }
+  }
+}
+
 TEMPLATE_TEST_CASE("COM IK: right support is the mirror image of left support", "[kinematics][com_ik]", float,
                    double) {
   Stance<TestType> left(Side::Left);

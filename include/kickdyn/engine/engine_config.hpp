@@ -181,6 +181,8 @@ struct KickEngineConfig {
   int reach_attempts = 8;                ///< ... else the strike circle moves forward, at most this many builds
   Scalar reach_shift = Scalar(0.01);     ///< ... by this much per build [m]
   int ik_iterations = 3;                 ///< bound on the COM-IK steps per cycle (warm-started)
+  /// The COM IK holds the kick sole's heading instead of the torso's yaw (ComIkSettings::kick_heading_task).
+  bool ik_kick_heading_task = false;
   /// start() re-times the kick-foot trajectory while the joint rates of the kick phase, predicted by the COM IK at
   /// every cycle of the curve, exceed this fraction of the joints' velocity limits (URDF5, the motors' no-load
   /// speeds: 4.16 rad/s for the roll joints and HipYawPitch, 6.40 rad/s for the leg pitch joints): segments away

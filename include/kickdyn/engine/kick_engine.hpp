@@ -264,6 +264,7 @@ class KickEngine {
   static nao::ComIkSettings<Scalar> ikSettings(const KickEngineConfig<Scalar>& c) {
     nao::ComIkSettings<Scalar> settings;
     settings.max_iterations = c.ik_iterations;
+    settings.kick_heading_task = c.ik_kick_heading_task;
     return settings;
   }
   static PreviewParameters<Scalar> previewParameters(const KickEngineConfig<Scalar>& c, Scalar dt, Scalar height) {

@@ -54,6 +54,9 @@ struct ComIkSettings {
   Scalar orientation_weight = Scalar(0.1);  ///< [m/rad] weight of the torso orientation against the COM
   Scalar damping = Scalar(1e-4);           ///< λ [m] of the damped least squares
   Scalar max_step = Scalar(0.3);           ///< [rad] largest change of one support-leg angle per iteration
+  /// The kick sole's heading about its normal is a task in place of the torso's turn about the vertical (the
+  /// support sole's z): the coupled HipYawPitch then serves the kick foot, and the torso's yaw is left free.
+  bool kick_heading_task = false;
 };
 
 /// What the balancer and the kick-foot trajectory demand, all in the support sole frame.
@@ -272,13 +275,23 @@ class ComIk {
     const PluckerTransform<Scalar> torso = linkPose(model, workspace, torso_link_);
     const PluckerTransform<Scalar> kick = linkPose(model, workspace, kick_sole_link_);
     const Vector3 com_error = demand.com - com;
-    const Vector3 orientation_error = rotationVector(demand.sole_R_torso * torso.rotation.transpose());
+    Vector3 orientation_error = rotationVector(demand.sole_R_torso * torso.rotation.transpose());
+    const Matrix3 turn = demand.sole_X_kick_sole.rotation.transpose() * kick.rotation;
+    const Scalar heading = std::atan2(turn(1, 0) - turn(0, 1), turn(0, 0) + turn(1, 1));
+    if (settings_.kick_heading_task) {
+      orientation_error.z() = Scalar(0);
+    }
     error.template head<2>() = com_error.template head<2>();
     error(2) = settings_.height_weight * com_error.z();
     error.template tail<3>() = settings_.orientation_weight * orientation_error;
+    if (settings_.kick_heading_task) {
+      error(5) = -settings_.orientation_weight * heading;
+    }
     result.com_error = com_error.template head<2>().norm();
     result.height_error = std::abs(com_error.z());
-    result.orientation_error = orientation_error.norm();
+    result.orientation_error = settings_.kick_heading_task
+                                   ? std::max(orientation_error.norm(), std::abs(heading))
+                                   : orientation_error.norm();
     result.kick_sole_demand = demand.sole_X_kick_sole.translation;
     if (demand.relieve_kick_ankle_roll) {
       const Vector3 ankle = demand.sole_X_kick_sole.translation +
@@ -286,8 +299,7 @@ class ComIk {
       result.kick_sole_demand = ankle - kick.rotation.col(2) * kick_leg_.footHeight();
     }
     result.kick_position_error = (kick.translation - result.kick_sole_demand).norm();
-    const Matrix3 turn = demand.sole_X_kick_sole.rotation.transpose() * kick.rotation;
-    result.kick_heading_error = std::abs(std::atan2(turn(1, 0) - turn(0, 1), turn(0, 0) + turn(1, 1)));
+    result.kick_heading_error = std::abs(heading);
     return result;
   }
 
@@ -337,6 +349,24 @@ class ComIk {
     jacobian.template topRows<3>() = com_support + com_kick * dkick_dsupport;
     jacobian.row(2) *= settings_.height_weight;
     jacobian.template bottomRows<3>() = settings_.orientation_weight * torso_rotation;
+    if (settings_.kick_heading_task) {
+      // The kick sole turns about its normal n with every joint between the two soles, the kick leg's following
+      // the support leg's by ∂q_k/∂q_s.
+      const Vector3 normal = kick.rotation.col(2);
+      auto turnAbout = [&](Eigen::Index body) {
+        return normal.dot(workspace.bodies[static_cast<std::size_t>(body)].sole_R_body.col(2));
+      };
+      Eigen::Matrix<Scalar, 1, 5> kick_turn;
+      for (std::size_t j = 1; j < 6; ++j) {
+        kick_turn(static_cast<Eigen::Index>(j) - 1) = turnAbout(kick_body_[j]);
+      }
+      Eigen::Matrix<Scalar, 1, 6> heading_row = kick_turn * dkick_dsupport;
+      for (std::size_t j = 0; j < 6; ++j) {
+        heading_row(static_cast<Eigen::Index>(j)) += turnAbout(support_body_[j]);
+      }
+      heading_row(0) += turnAbout(kick_body_[0]);
+      jacobian.row(5) = settings_.orientation_weight * heading_row;
+    }
     if (!allFinite(jacobian)) {
       return;  // a singular kick leg (straight knee): hold this iterate
     }
