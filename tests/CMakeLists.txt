@@ -85,3 +85,16 @@ kickdyn_add_test(test_engine test_engine_allocation.cpp test_kinematics_allocati
 if(KICKDYN_HAS_SIM)
   kickdyn_add_test(test_sim test_sim.cpp LIBS kickdyn::sim kickdyn_precompiled_engine LABELS sim)
 endif()
+
+# The sanitizer preset (CMakePresets.json) compiles the test targets named in KICKDYN_SANITIZE_O0_TARGETS at -O0
+# instead of its -O1 (ASan, UBSan and assertions stay on; every other build leaves the list empty). clang ASan+UBSan
+# compiles test_dynamics and test_control in about half the CPU time at -O0 (about -120 s of the CI) while their
+# tests get about 35 s slower; test_trajectory, test_estimation and test_engine stay at -O1, as do the instance
+# libraries: their brute-force sampling, the balancer and the engine run 7-20x slower without inlining, more than
+# the compile saves (docs/benchmarks.md, "Build and CI time", eleventh session).
+set(KICKDYN_SANITIZE_O0_TARGETS "" CACHE STRING "Test targets compiled at -O0 (set by the sanitize preset)")
+foreach(target IN LISTS KICKDYN_SANITIZE_O0_TARGETS)
+  if(TARGET ${target})
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endforeach()
