@@ -87,11 +87,11 @@ if(KICKDYN_HAS_SIM)
 endif()
 
 # The sanitizer preset (CMakePresets.json) compiles the test targets named in KICKDYN_SANITIZE_O0_TARGETS at -O0
-# instead of its -O1 (ASan, UBSan and assertions stay on; every other build leaves the list empty). clang ASan+UBSan
-# compiles test_dynamics and test_control in about half the CPU time at -O0 (about -120 s of the CI) while their
-# tests get about 35 s slower; test_trajectory, test_estimation and test_engine stay at -O1, as do the instance
-# libraries: their brute-force sampling, the balancer and the engine run 7-20x slower without inlining, more than
-# the compile saves (docs/benchmarks.md, "Build and CI time", eleventh session).
+# instead of its -O1 (ASan, UBSan and assertions stay on; every other build leaves the list empty): clang ASan+UBSan
+# compiles test_dynamics at -O0 in about half the CPU time (60-70 s less) for about 10 s more of tests. The others
+# stay at -O1: test_control would save as much compilation but its balancer tests take about 50 s more in CI, and
+# test_trajectory, test_estimation, test_engine and the instance libraries run their brute-force sampling, the
+# balancer and the engine 7-16x slower without inlining (docs/benchmarks.md, "Build and CI time", eleventh session).
 set(KICKDYN_SANITIZE_O0_TARGETS "" CACHE STRING "Test targets compiled at -O0 (set by the sanitize preset)")
 foreach(target IN LISTS KICKDYN_SANITIZE_O0_TARGETS)
   if(TARGET ${target})
