@@ -16,6 +16,9 @@ TEMPLATE_TEST_CASE("NAO kinematics cycles do not allocate", "[kinematics][alloca
   kickdyn::Workspace<TestType> workspace(model);
   kickdyn::CenterOfMassJacobian<TestType> com_jacobian(model);
   kickdyn::nao::ComIk<TestType> com_ik(description, model);
+  kickdyn::nao::ComIkSettings<TestType> heading_settings;
+  heading_settings.kick_heading_task = true;
+  kickdyn::nao::ComIk<TestType> heading_ik(description, model, heading_settings);
   const kickdyn::nao::LegIk<TestType> leg(description, kickdyn::nao::Side::Right);
   Vector q = Vector::Zero(model.numCoordinates());
   for (const char* side : {"L", "R"}) {
@@ -33,6 +36,7 @@ TEMPLATE_TEST_CASE("NAO kinematics cycles do not allocate", "[kinematics][alloca
   torso_X_sole.translation << TestType(0.01), TestType(-0.05), TestType(-0.3);
   kickdyn::nao::LegAngles<TestType> angles;
   kickdyn::nao::ComIkResult<TestType> result;
+  Vector q_heading = q;
 
   kickdyn::test::NoAllocationScope scope;
   CHECK(leg.solve(torso_X_sole, angles) == kickdyn::Status::Ok);
@@ -41,6 +45,8 @@ TEMPLATE_TEST_CASE("NAO kinematics cycles do not allocate", "[kinematics][alloca
   CHECK(leg.solve(torso_X_sole, angles) == kickdyn::Status::Unreachable);
   CHECK(kickdyn::computeCenterOfMassJacobian(model, workspace, q, com_jacobian) == kickdyn::Status::Ok);
   CHECK(com_ik.solve(model, workspace, demand, q, result) == kickdyn::Status::Ok);
+  CHECK(heading_ik.solve(model, workspace, demand, q_heading, result) == kickdyn::Status::Ok);
+  CHECK(result.iterations > 0);  // the heading task's Jacobian row was built
   demand.com.x() = TestType(0.3);  // unreachable: runs the whole iteration bound with the limits active
   CHECK(com_ik.solve(model, workspace, demand, q, result) != kickdyn::Status::Ok);
   CHECK(scope.violations() == 0);

@@ -11,10 +11,12 @@
 /// Unknowns: the six support-leg angles q_s. Tasks, weighted: COM (x, y) — the balancer's demand —, COM height z,
 /// and the torso orientation (rotation vector of sole_R_torso,d · sole_R_torsoᵀ). The kick leg follows from
 /// nao::LegIk with the support leg's HipYawPitch (the coupled joint): kick-sole position and sole normal exact, its
-/// heading about the normal as the coupling leaves it. The Jacobian of the tasks is exact for this closed chain:
-/// J_c = ∂c/∂q_s + ∂c/∂q_k · ∂q_k/∂q_s, with ∂q_k/∂q_s from keeping the kick sole's position and normal fixed (5 × 5
-/// solve). Each iteration takes one damped least-squares step Δq_s = Jᵀ(J Jᵀ + λ² 1)⁻¹ e on the weighted system, with
-/// joints that would leave their limits held at the limit (their columns removed) and the step bounded.
+/// heading about the normal as the coupling leaves it; with ComIkSettings::kick_heading_task (kickdyn's) the heading
+/// is a task instead of the torso's yaw, which is then left free (docs/kinematics.md, "Kick heading as a task").
+/// The Jacobian of the tasks is exact for this closed chain: J_c = ∂c/∂q_s + ∂c/∂q_k · ∂q_k/∂q_s, with ∂q_k/∂q_s
+/// from keeping the kick sole's position and normal fixed (5 × 5 solve). Each iteration takes one damped
+/// least-squares step Δq_s = Jᵀ(J Jᵀ + λ² 1)⁻¹ e on the weighted system, with joints that would leave their limits
+/// held at the limit (their columns removed) and the step bounded.
 ///
 /// With ComIkDemand::relieve_kick_ankle_roll the kick leg tracks the demanded ankle point and lets the sole roll where
 /// its plane needs more ankle roll than the joint has (LegIk's AnkleRollRelief; the engine's 80° kicks). The
