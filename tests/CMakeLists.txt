@@ -96,5 +96,7 @@ set(KICKDYN_SANITIZE_O0_TARGETS "" CACHE STRING "Test targets compiled at -O0 (s
 foreach(target IN LISTS KICKDYN_SANITIZE_O0_TARGETS)
   if(TARGET ${target})
     target_compile_options(${target} PRIVATE -O0)
+  else()
+    message(WARNING "KICKDYN_SANITIZE_O0_TARGETS names '${target}', which is no test target")
   endif()
 endforeach()

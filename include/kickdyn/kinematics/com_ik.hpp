@@ -20,7 +20,8 @@
 ///
 /// With ComIkDemand::relieve_kick_ankle_roll the kick leg tracks the demanded ankle point and lets the sole roll where
 /// its plane needs more ankle roll than the joint has (LegIk's AnkleRollRelief; the engine's 80° kicks). The
-/// Jacobian still holds the sole's normal fixed: the roll turns only the foot about the ankle, a small share of the COM.
+/// Jacobian still holds the sole's normal fixed: the roll turns only the foot about the ankle, a small share of the
+/// COM.
 #pragma once
 
 #include "kickdyn/config.hpp"
@@ -309,17 +310,19 @@ class ComIk {
   void step(const Model<Scalar>& model, const Workspace<Scalar>& workspace, const Vector6& error,
             Eigen::Ref<VectorX> q) noexcept {
     centerOfMassJacobian(model, workspace, com_jacobian_);
-    // Kick-sole constraint rows: origin velocity (3, sole frame) and angular velocity ⊥ normal (x, y, sole frame).
+    // The kick sole's motion per unit joint rate, in the kick-sole frame: origin velocity (3) and angular velocity
+    // (3). Rows 0-4 (all but the turn about the sole's normal) are the constraint the kick-leg IK keeps; row 5 is
+    // the heading's rate (kick_heading_task).
     const PluckerTransform<Scalar> kick = linkPose(model, workspace, kick_sole_link_);
-    Eigen::Matrix<Scalar, 5, 6> constraint_support = Eigen::Matrix<Scalar, 5, 6>::Zero();
-    Eigen::Matrix<Scalar, 5, 5> constraint_kick = Eigen::Matrix<Scalar, 5, 5>::Zero();
+    Matrix6 constraint_support = Matrix6::Zero();
+    Eigen::Matrix<Scalar, 6, 5> constraint_kick = Eigen::Matrix<Scalar, 6, 5>::Zero();
     Eigen::Matrix<Scalar, 3, 6> torso_rotation = Eigen::Matrix<Scalar, 3, 6>::Zero();
     auto constraintColumn = [&](Eigen::Index body) {
       const BodyState<Scalar>& state = workspace.bodies[static_cast<std::size_t>(body)];
       const Vector3 axis = state.sole_R_body.col(2);
-      Eigen::Matrix<Scalar, 5, 1> column;
+      Vector6 column;
       column.template head<3>() = kick.rotation.transpose() * axis.cross(kick.translation - state.sole_p_body);
-      column.template tail<2>() = (kick.rotation.transpose() * axis).template head<2>();
+      column.template tail<3>() = kick.rotation.transpose() * axis;
       return column;
     };
     for (std::size_t j = 0; j < 6; ++j) {
@@ -334,10 +337,10 @@ class ComIk {
     // ∂q_k/∂q_s = −C_k⁻¹ C_s keeps the kick sole in place (the analytic kick-leg IK's invariant).
     // Column by column: the vector solves stay small fixed-size loops (a matrix right-hand side takes Eigen's
     // blocked triangular solver).
-    const Eigen::PartialPivLU<Eigen::Matrix<Scalar, 5, 5>> constraint_kick_lu(constraint_kick);
+    const Eigen::PartialPivLU<Eigen::Matrix<Scalar, 5, 5>> constraint_kick_lu(constraint_kick.template topRows<5>());
     Eigen::Matrix<Scalar, 5, 6> dkick_dsupport;
     for (Eigen::Index j = 0; j < 6; ++j) {
-      dkick_dsupport.col(j) = -constraint_kick_lu.solve(constraint_support.col(j).eval());
+      dkick_dsupport.col(j) = -constraint_kick_lu.solve(constraint_support.col(j).template head<5>().eval());
     }
     Eigen::Matrix<Scalar, 3, 6> com_support;
     Eigen::Matrix<Scalar, 3, 5> com_kick;
@@ -352,22 +355,10 @@ class ComIk {
     jacobian.row(2) *= settings_.height_weight;
     jacobian.template bottomRows<3>() = settings_.orientation_weight * torso_rotation;
     if (settings_.kick_heading_task) {
-      // The kick sole turns about its normal n with every joint between the two soles, the kick leg's following
-      // the support leg's by ∂q_k/∂q_s.
-      const Vector3 normal = kick.rotation.col(2);
-      auto turnAbout = [&](Eigen::Index body) {
-        return normal.dot(workspace.bodies[static_cast<std::size_t>(body)].sole_R_body.col(2));
-      };
-      Eigen::Matrix<Scalar, 1, 5> kick_turn;
-      for (std::size_t j = 1; j < 6; ++j) {
-        kick_turn(static_cast<Eigen::Index>(j) - 1) = turnAbout(kick_body_[j]);
-      }
-      Eigen::Matrix<Scalar, 1, 6> heading_row = kick_turn * dkick_dsupport;
-      for (std::size_t j = 0; j < 6; ++j) {
-        heading_row(static_cast<Eigen::Index>(j)) += turnAbout(support_body_[j]);
-      }
-      heading_row(0) += turnAbout(kick_body_[0]);
-      jacobian.row(5) = settings_.orientation_weight * heading_row;
+      // The kick sole turns about its normal with every joint between the two soles, the kick leg's following the
+      // support leg's by ∂q_k/∂q_s.
+      jacobian.row(5) = settings_.orientation_weight *
+                        (constraint_support.row(5) + constraint_kick.row(5) * dkick_dsupport);
     }
     if (!allFinite(jacobian)) {
       return;  // a singular kick leg (straight knee): hold this iterate
