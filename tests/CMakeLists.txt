@@ -83,7 +83,7 @@ kickdyn_add_test(test_engine test_engine_allocation.cpp test_kinematics_allocati
   test_com_ik.cpp test_kick_engine.cpp test_kick_engine_estimation.cpp test_kick_set_down.cpp LIBS kickdyn_test_engine)
 # --- simulation (closed loop in MuJoCo): label "sim" ---
 if(KICKDYN_HAS_SIM)
-  kickdyn_add_test(test_sim test_sim.cpp LIBS kickdyn::sim kickdyn_precompiled_engine LABELS sim)
+  kickdyn_add_test(test_sim test_sim.cpp test_sim_matrix.cpp LIBS kickdyn::sim kickdyn_precompiled_engine LABELS sim)
 endif()
 
 # The sanitizer preset (CMakePresets.json) compiles the test targets named in KICKDYN_SANITIZE_O0_TARGETS at -O0

@@ -3,7 +3,7 @@
 // robot stands in the kick stance, bad scene options are refused, and a closed-loop kick is deterministic and its
 // record consistent, left and right kicks mirror each other, a slower straight preview kick stands, and the engine's
 // set-down makes 50° and 80° kicks stand that fall with the paper's end pose. The whole
-// matrix of kicks is measured by tools/sim_matrix.sh and reported in docs/simulation.md.
+// matrix of kicks and the robustness runs are in test_sim_matrix.cpp (the same program).
 #include <catch2/catch.hpp>
 
 #include "kickdyn/kinematics/com.hpp"

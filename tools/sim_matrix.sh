@@ -7,7 +7,8 @@
 # 2026-12-15: URDF5 effort limits, no back-EMF) or "--gear-efficiency 1" or engine settings such as
 # "--lqr-error-weight 100" or "--set-down-height 0 --set-down-duration 0 --set-down-hold 0" (the paper's end pose,
 # the engine before its set-down, docs/simulation.md). KICKDYN_SIM_ROBUSTNESS_KICK: the kick of the robustness set (default: the 0° kick,
-# right foot, ball (0.15, -0.09)), e.g. "--direction 25 --ball 0.15,-0.08".
+# right foot, ball (0.15, -0.09)), e.g. "--direction 25 --ball 0.15,-0.08". The matrix and robustness sets with the
+# defaults are also ctest cases (label sim, tests/test_sim_matrix.cpp); keep their balls the same.
 set -euo pipefail
 sim=${1:?usage: sim_matrix.sh PATH/TO/nao_kick_sim [matrix|robustness|slow|all]}
 what=${2:-all}
