@@ -132,16 +132,9 @@ void checkDirection(int direction_deg, double max_mean_error_deg) {
   Report report("matrix_" + std::to_string(direction_deg) + "deg");
   const std::vector<double> errors = runDirection(direction_deg, report);
   REQUIRE(errors.size() >= 2);
-  double sum = 0.0;
-  for (const double e : errors) {
-    sum += e;
-  }
-  const double mean = sum / double(errors.size());
-  double squares = 0.0;
-  for (const double e : errors) {
-    squares += (e - mean) * (e - mean);
-  }
-  const double sigma = std::sqrt(squares / double(errors.size() - 1));
+  const Eigen::Map<const Eigen::VectorXd> error(errors.data(), static_cast<Eigen::Index>(errors.size()));
+  const double mean = error.mean();
+  const double sigma = std::sqrt((error.array() - mean).square().sum() / double(error.size() - 1));
   report.out() << "\n| direction [°] | kicks | direction error mean [°] | σ [°] |\n|---|---|---|---|\n| "
                << direction_deg << " | " << errors.size() << " | " << fixed(mean, 1, true) << " | " << fixed(sigma, 1)
                << " |\n\n";
