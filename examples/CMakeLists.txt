@@ -113,7 +113,10 @@ if(KICKDYN_HAS_SIM)
     sh -c "$<TARGET_FILE:nao_kick_sim> --balancer pid 2>&1 || echo exit=$?")
   kickdyn_add_cli_test(cli_nao_kick_sim_bad_friction "\"status\":\"invalid_input\".*exit=2"
     sh -c "$<TARGET_FILE:nao_kick_sim> --friction 0 2>/dev/null || echo exit=$?")
+  kickdyn_add_cli_test(cli_nao_kick_sim_bad_ball_solref "\"status\":\"invalid_input\".*exit=2"
+    sh -c "$<TARGET_FILE:nao_kick_sim> --ball-solref 0.001,1 2>/dev/null || echo exit=$?")
   set_tests_properties(cli_nao_kick_sim_default cli_nao_kick_sim_bad_option cli_nao_kick_sim_bad_friction
+                       cli_nao_kick_sim_bad_ball_solref
     PROPERTIES LABELS "cli;sim")
   if(OpenGL_EGL_FOUND)
     kickdyn_add_cli_test(cli_nao_kick_sim_png "png-ok"

@@ -10,7 +10,7 @@
 //                [--lqr-error-weight Q] [--lqr-velocity-weight Q] [--lqr-acceleration-weight Q] [--lqr-jerk-weight R]
 //                [--lqr-horizon K] [--target-zmp X,Y] [--steep-target-zmp-x X] [--shift-duration S]
 //                [--return-duration S] [--return-cap-fraction F] [--joint-rate-scale K] [--command-rate-scale K]
-//                [--ball-front-contour] [--ball-hull-subdivisions N]
+//                [--ball-front-contour] [--ball-hull-subdivisions N] [--ball-solref TIMECONST,DAMPRATIO]
 //                [--set-down-height M] [--set-down-duration S] [--set-down-hold S] [--foot-contour sole|bhuman2013]
 //                [--ik-kick-heading]
 //
@@ -21,7 +21,8 @@
 // set_down_hold (the kick foot set down from above onto its rest pose; all three 0: the paper's end pose and
 // timing), geometry.foot_contour (--foot-contour, as in nao_kick), ik_kick_heading_task (--ik-kick-heading: the COM
 // IK holds the kick sole's heading, the torso's yaw left free; docs/simulation.md). The scene options:
-// KickSimulationConfig::ball_meets_front_contour, SceneOptions::ball_hull_subdivisions.
+// KickSimulationConfig::ball_meets_front_contour, SceneOptions::ball_hull_subdivisions, the ball's contact softness
+// SceneOptions::ball_contact_timeconst and ball_contact_dampratio (--ball-solref; MuJoCo's default 0.02,1).
 //
 // Writes DIR/nao_kick_sim.csv (per motion cycle: phase, torso tilt, COP, the engine's estimated and demanded ZMP,
 // kick foot, ball) and, when gnuplot is installed, DIR/zmp_vs_cop.png and DIR/ball_path.png; with --png also
@@ -147,6 +148,9 @@ int main(int argc, char** argv) {
                "outline");
   app.add_option("--ball-hull-subdivisions", config.scene.ball_hull_subdivisions,
                  "points per sole-outline edge of the ball's foot prism (1: the polygon)");
+  std::string ball_solref;
+  app.add_option("--ball-solref", ball_solref,
+                 "MuJoCo solref of the ball's contacts: time constant [s], damping ratio (default 0.02,1: no bounce)");
   bool no_early_touchdown = false;
   app.add_flag("--no-early-touchdown", no_early_touchdown,
                "count a kick-sole contact in the set-down as a fall while its demand is still above 5 mm");
@@ -167,6 +171,10 @@ int main(int argc, char** argv) {
   if (!target_zmp.empty() &&
       !kickdyn_examples::parsePair(target_zmp, config.engine.target_zmp.x(), config.engine.target_zmp.y())) {
     return refuse("invalid_input", "--target-zmp must be X,Y, got '" + target_zmp + "'");
+  }
+  if (!ball_solref.empty() && !kickdyn_examples::parsePair(ball_solref, config.scene.ball_contact_timeconst,
+                                                           config.scene.ball_contact_dampratio)) {
+    return refuse("invalid_input", "--ball-solref must be TIMECONST,DAMPRATIO, got '" + ball_solref + "'");
   }
   const std::string& balancer = options.balancer;
   const std::string& foot = options.foot;

@@ -1,9 +1,10 @@
 // The MuJoCo component (label "sim"): the scene written from the NAO description is the engine's rigid-body model
 // (MuJoCo's own compiler and kinematics as the second algorithm: masses, COM, sole poses over random postures), the
-// robot stands in the kick stance, bad scene options are refused, and a closed-loop kick is deterministic and its
-// record consistent, left and right kicks mirror each other, a slower straight preview kick stands, and the engine's
-// set-down makes 50° and 80° kicks stand that fall with the paper's end pose. The whole
-// matrix of kicks and the robustness runs are in test_sim_matrix.cpp (the same program).
+// robot stands in the kick stance, bad scene options are refused, the ball bounces as its contact softness says
+// (MuJoCo's default not at all; its free flight as the conservation check), a closed-loop kick is deterministic
+// and its record consistent, left and right kicks mirror each other, a slower straight preview kick stands, and the
+// engine's set-down makes 50° and 80° kicks stand that fall with the paper's end pose. The whole matrix of kicks and
+// the robustness runs are in test_sim_matrix.cpp (the same program).
 #include <catch2/catch.hpp>
 
 #include "kickdyn/kinematics/com.hpp"
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -146,6 +148,100 @@ TEST_CASE("sim scene: the ball's sole prism can follow the smooth curve through 
   SceneOptions options = naoScene();
   options.ball_hull_subdivisions = 0;
   CHECK_THROWS_AS(kickdyn::sim::mjcfScene(kickdyn::nao::description(kickdyn::nao::Version::V5), options),
+                  std::invalid_argument);
+}
+
+namespace {
+
+/// The SPL ball dropped from `height` onto the floor beside the standing NAO with the given contact softness:
+/// its speed at the first touch, when it leaves the floor again, and the top of its first bounce.
+struct BallDrop {
+  double impact_speed = 0.0;
+  double rebound_speed = 0.0;  // 0: it never left the floor
+  double rebound_height = 0.0;
+};
+
+BallDrop dropBall(double height, double timeconst, double dampratio, std::string* mjcf_out = nullptr) {
+  const kickdyn::KickEngine<double> engine{kickdyn::KickEngineConfig<double>{}};
+  const kickdyn::RobotDescription& robot = engine.description();
+  SceneOptions options = naoScene();
+  options.ball_position = Eigen::Vector3d(1.5, 0.0, options.ball_radius + height);
+  options.ball_contact_timeconst = timeconst;
+  options.ball_contact_dampratio = dampratio;
+  const std::string mjcf = kickdyn::sim::mjcfScene(robot, options);
+  if (mjcf_out != nullptr) {
+    *mjcf_out = mjcf;
+  }
+  MujocoPlant plant(mjcf, robot, engine.model().coordinateNames());
+  plant.place(engine.stance(), "l_sole", Eigen::Vector3d::Zero());
+  const mjModel* m = plant.model();
+  const mjData* d = plant.data();
+  const int ball = mj_name2id(m, mjOBJ_GEOM, "ball");
+  const int joint = mj_name2id(m, mjOBJ_JOINT, "ball");
+  const double* z = d->qpos + m->jnt_qposadr[joint] + 2;
+  const double* vz = d->qvel + m->jnt_dofadr[joint] + 2;
+  BallDrop drop;
+  bool touched = false;
+  for (int step = 0; step < 1500; ++step) {
+    plant.step(1);
+    bool touching = false;
+    for (int i = 0; i < d->ncon; ++i) {
+      touching = touching || d->contact[i].geom1 == ball || d->contact[i].geom2 == ball;
+    }
+    if (!touched) {
+      drop.impact_speed = std::max(drop.impact_speed, -*vz);
+      touched = touching;
+    } else if (!touching && drop.rebound_speed == 0.0 && *vz > 0.0) {
+      drop.rebound_speed = *vz;
+    }
+    if (touched) {
+      drop.rebound_height = std::max(drop.rebound_height, *z - options.ball_radius);
+    }
+  }
+  return drop;
+}
+
+}  // namespace
+
+TEST_CASE("sim scene: the ball's contact softness: MuJoCo's default does not bounce, a damping ratio below 1 does",
+          "[sim]") {
+  const double height = 0.25;
+  const double g = 9.81;
+  std::string mjcf;
+  const BallDrop soft = dropBall(height, 0.02, 1.0, &mjcf);
+  CHECK(mjcf.find("solmix") == std::string::npos);  // the default writes the scene as it was before the option
+  CHECK(soft.impact_speed == Approx(std::sqrt(2.0 * g * height)).epsilon(0.01));  // free fall (1 ms Euler steps)
+  CHECK(soft.rebound_speed == 0.0);
+  CHECK(soft.rebound_height < 0.001);
+
+  // Closed form for a linear spring-damper contact: restitution exp(-ζπ/√(1-ζ²)), 0.37 at ζ = 0.3, 0.16 at 0.5.
+  // MuJoCo's impedance and Euler steps make its contact somewhat bouncier (docs/simulation.md: 0.27-0.48).
+  const auto linear = [](double zeta) {
+    return std::exp(-zeta * 3.14159265358979323846 / std::sqrt(1.0 - zeta * zeta));
+  };
+  const BallDrop bouncy = dropBall(height, 0.005, 0.3, &mjcf);
+  CHECK(mjcf.find("solmix=\"1e9\" solref=\"0.0050000000000000001 0.29999999999999999\"") != std::string::npos);
+  const double e_bouncy = bouncy.rebound_speed / bouncy.impact_speed;
+  CHECK(e_bouncy > linear(0.3) - 0.05);
+  CHECK(e_bouncy < linear(0.3) + 0.15);
+  // In flight only gravity acts: the bounce's top is v²/2g above the floor (to the ball's sinking into it).
+  CHECK(bouncy.rebound_height == Approx(bouncy.rebound_speed * bouncy.rebound_speed / (2.0 * g)).margin(0.002));
+  const BallDrop damped = dropBall(height, 0.005, 0.5);
+  const double e_damped = damped.rebound_speed / damped.impact_speed;
+  CHECK(e_damped > linear(0.5) - 0.05);
+  CHECK(e_damped < linear(0.5) + 0.15);
+  CHECK(e_damped < e_bouncy - 0.1);
+
+  SceneOptions bad = naoScene();
+  bad.ball_contact_timeconst = 1.5 * bad.timestep;  // MuJoCo needs at least 2 steps
+  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(kickdyn::nao::description(kickdyn::nao::Version::V5), bad),
+                  std::invalid_argument);
+  bad = naoScene();
+  bad.ball_contact_dampratio = 0.0;
+  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(kickdyn::nao::description(kickdyn::nao::Version::V5), bad),
+                  std::invalid_argument);
+  bad.ball_contact_dampratio = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(kickdyn::nao::description(kickdyn::nao::Version::V5), bad),
                   std::invalid_argument);
 }
 

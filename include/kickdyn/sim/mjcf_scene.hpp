@@ -22,7 +22,8 @@
 ///     one servo on a fixed tendon (the mean of the group's angles, each mimic divided by its multiplier), so the
 ///     one motor pushes on every joint of the group alike (an actuator on one joint alone drove that leg and pulled
 ///     the other through the constraint's softness: a mirror asymmetry, docs/simulation.md);
-///   * a gyro site at the IMU link's origin; the ball as a free sphere with rolling friction.
+///   * a gyro site at the IMU link's origin; the ball as a free sphere with rolling friction and its own contact
+///     softness (`ball_contact_timeconst`, `ball_contact_dampratio`).
 /// Units SI, angles in radians (`<compiler angle="radian">`), world z up, gravity −9.81 m/s² along z.
 #pragma once
 
@@ -90,6 +91,13 @@ struct SceneOptions {
   double ball_radius = 0.05;         ///< [m] SPL ball since 2016: 100 mm
   double ball_mass = 0.044;          ///< [kg] 44 g
   double ball_rolling_friction = 0.0021;  ///< [m] torque/normal force; ≈ 0.3 m/s² rolling deceleration
+  /// MuJoCo `solref` (time constant [s], damping ratio) of the ball's contacts, with the feet and the floor alike
+  /// (the ball's geom gets solmix 1e9, so its value governs each pair). MuJoCo's default (0.02 s, 1) is critically
+  /// damped: the ball does not bounce and a kick is a 40–60 ms push; no source gives the SPL foam ball's
+  /// (docs/simulation.md). At the default the scene writes neither attribute. The time constant must be at least
+  /// 2 steps.
+  double ball_contact_timeconst = 0.02;
+  double ball_contact_dampratio = 1.0;
 };
 
 namespace detail {
@@ -192,6 +200,13 @@ class MjcfWriter {
                                     "' names no link or has fewer than 3 outline points");
       }
     }
+    if (!(options_.ball_contact_timeconst >= 2.0 * options_.timestep) ||
+        !(options_.ball_contact_timeconst < std::numeric_limits<double>::infinity()) ||
+        !(options_.ball_contact_dampratio > 0.0) ||
+        !(options_.ball_contact_dampratio < std::numeric_limits<double>::infinity())) {
+      throw std::invalid_argument("kickdyn::sim::mjcfScene: the ball's contact time constant must be finite and at "
+                                  "least 2 steps, its damping ratio finite and positive");
+    }
     if (options_.ball_hull_subdivisions < 1 || options_.ball_hull_subdivisions > 64) {
       throw std::invalid_argument("kickdyn::sim::mjcfScene: ball_hull_subdivisions = " +
                                   std::to_string(options_.ball_hull_subdivisions) + " must be in [1, 64]");
@@ -238,7 +253,7 @@ class MjcfWriter {
               numbers({inertia, inertia, inertia}) + "\"/>\n";
       out_ += "      <geom name=\"ball\" type=\"sphere\" size=\"" + numbers({r}) +
               "\" contype=\"1\" conaffinity=\"2\" condim=\"6\" rgba=\"1 0.45 0 1\" friction=\"" +
-              numbers({options_.friction, 0.005, options_.ball_rolling_friction}) + "\"/>\n";
+              numbers({options_.friction, 0.005, options_.ball_rolling_friction}) + "\"" + ballSoftness() + "/>\n";
       out_ += "    </body>\n";
     }
     out_ += "  </worldbody>\n";
@@ -250,6 +265,15 @@ class MjcfWriter {
   }
 
  private:
+  /// The ball geom's solref and solmix, or nothing at MuJoCo's default (the scene then as it was before the option).
+  std::string ballSoftness() const {
+    if (options_.ball_contact_timeconst == 0.02 && options_.ball_contact_dampratio == 1.0) {
+      return {};
+    }
+    return " solmix=\"1e9\" solref=\"" + numbers({options_.ball_contact_timeconst, options_.ball_contact_dampratio}) +
+           "\"";
+  }
+
   void writeBody(const std::string& link_name, const JointDescription* joint, int depth) {
     const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
     const LinkDescription& link = *robot_.findLink(link_name);
