@@ -161,8 +161,8 @@ struct BallDrop {
   double rebound_height = 0.0;
 };
 
-BallDrop dropBall(double height, double timeconst, double dampratio, std::string* mjcf_out = nullptr) {
-  const kickdyn::KickEngine<double> engine{kickdyn::KickEngineConfig<double>{}};
+BallDrop dropBall(const kickdyn::KickEngine<double>& engine, double height, double timeconst, double dampratio,
+                  std::string* mjcf_out = nullptr) {
   const kickdyn::RobotDescription& robot = engine.description();
   SceneOptions options = naoScene();
   options.ball_position = Eigen::Vector3d(1.5, 0.0, options.ball_radius + height);
@@ -205,10 +205,11 @@ BallDrop dropBall(double height, double timeconst, double dampratio, std::string
 
 TEST_CASE("sim scene: the ball's contact softness: MuJoCo's default does not bounce, a damping ratio below 1 does",
           "[sim]") {
+  const kickdyn::KickEngine<double> engine{kickdyn::KickEngineConfig<double>{}};
   const double height = 0.25;
   const double g = 9.81;
   std::string mjcf;
-  const BallDrop soft = dropBall(height, 0.02, 1.0, &mjcf);
+  const BallDrop soft = dropBall(engine, height, 0.02, 1.0, &mjcf);
   CHECK(mjcf.find("solmix") == std::string::npos);  // the default writes the scene as it was before the option
   CHECK(soft.impact_speed == Approx(std::sqrt(2.0 * g * height)).epsilon(0.01));  // free fall (1 ms Euler steps)
   CHECK(soft.rebound_speed == 0.0);
@@ -219,14 +220,14 @@ TEST_CASE("sim scene: the ball's contact softness: MuJoCo's default does not bou
   const auto linear = [](double zeta) {
     return std::exp(-zeta * 3.14159265358979323846 / std::sqrt(1.0 - zeta * zeta));
   };
-  const BallDrop bouncy = dropBall(height, 0.005, 0.3, &mjcf);
+  const BallDrop bouncy = dropBall(engine, height, 0.005, 0.3, &mjcf);
   CHECK(mjcf.find("solmix=\"1e9\" solref=\"0.0050000000000000001 0.29999999999999999\"") != std::string::npos);
   const double e_bouncy = bouncy.rebound_speed / bouncy.impact_speed;
   CHECK(e_bouncy > linear(0.3) - 0.05);
   CHECK(e_bouncy < linear(0.3) + 0.15);
   // In flight only gravity acts: the bounce's top is v²/2g above the floor (to the ball's sinking into it).
   CHECK(bouncy.rebound_height == Approx(bouncy.rebound_speed * bouncy.rebound_speed / (2.0 * g)).margin(0.002));
-  const BallDrop damped = dropBall(height, 0.005, 0.5);
+  const BallDrop damped = dropBall(engine, height, 0.005, 0.5);
   const double e_damped = damped.rebound_speed / damped.impact_speed;
   CHECK(e_damped > linear(0.5) - 0.05);
   CHECK(e_damped < linear(0.5) + 0.15);
@@ -234,15 +235,12 @@ TEST_CASE("sim scene: the ball's contact softness: MuJoCo's default does not bou
 
   SceneOptions bad = naoScene();
   bad.ball_contact_timeconst = 1.5 * bad.timestep;  // MuJoCo needs at least 2 steps
-  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(kickdyn::nao::description(kickdyn::nao::Version::V5), bad),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(engine.description(), bad), std::invalid_argument);
   bad = naoScene();
   bad.ball_contact_dampratio = 0.0;
-  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(kickdyn::nao::description(kickdyn::nao::Version::V5), bad),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(engine.description(), bad), std::invalid_argument);
   bad.ball_contact_dampratio = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(kickdyn::nao::description(kickdyn::nao::Version::V5), bad),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(kickdyn::sim::mjcfScene(engine.description(), bad), std::invalid_argument);
 }
 
 TEST_CASE("sim motors: the NAO's DC-motor servos have the motor data's torque limit, back-EMF and free speed", "[sim]") {

@@ -58,6 +58,10 @@ struct ServoMotor {
 };
 
 /// Everything the scene adds to the description. Defaults: a NAO-sized robot on a 1 ms step.
+/// MuJoCo's default contact `solref` (time constant [s], damping ratio).
+constexpr double kMujocoContactTimeconst = 0.02;
+constexpr double kMujocoContactDampratio = 1.0;
+
 struct SceneOptions {
   std::string base_link = "torso";   ///< the link that gets the free joint (the description's root)
   std::string imu_link = "torso";    ///< the gyro's link (site at its origin, its axes)
@@ -96,8 +100,8 @@ struct SceneOptions {
   /// damped: the ball does not bounce and a kick is a 40–60 ms push; no source gives the SPL foam ball's
   /// (docs/simulation.md). At the default the scene writes neither attribute. The time constant must be at least
   /// 2 steps.
-  double ball_contact_timeconst = 0.02;
-  double ball_contact_dampratio = 1.0;
+  double ball_contact_timeconst = kMujocoContactTimeconst;
+  double ball_contact_dampratio = kMujocoContactDampratio;
 };
 
 namespace detail {
@@ -200,10 +204,9 @@ class MjcfWriter {
                                     "' names no link or has fewer than 3 outline points");
       }
     }
-    if (!(options_.ball_contact_timeconst >= 2.0 * options_.timestep) ||
-        !(options_.ball_contact_timeconst < std::numeric_limits<double>::infinity()) ||
-        !(options_.ball_contact_dampratio > 0.0) ||
-        !(options_.ball_contact_dampratio < std::numeric_limits<double>::infinity())) {
+    if (!(std::isfinite(options_.ball_contact_timeconst) &&
+          options_.ball_contact_timeconst >= 2.0 * options_.timestep) ||
+        !(std::isfinite(options_.ball_contact_dampratio) && options_.ball_contact_dampratio > 0.0)) {
       throw std::invalid_argument("kickdyn::sim::mjcfScene: the ball's contact time constant must be finite and at "
                                   "least 2 steps, its damping ratio finite and positive");
     }
@@ -267,7 +270,8 @@ class MjcfWriter {
  private:
   /// The ball geom's solref and solmix, or nothing at MuJoCo's default (the scene then as it was before the option).
   std::string ballSoftness() const {
-    if (options_.ball_contact_timeconst == 0.02 && options_.ball_contact_dampratio == 1.0) {
+    if (options_.ball_contact_timeconst == kMujocoContactTimeconst &&
+        options_.ball_contact_dampratio == kMujocoContactDampratio) {
       return {};
     }
     return " solmix=\"1e9\" solref=\"" + numbers({options_.ball_contact_timeconst, options_.ball_contact_dampratio}) +
